@@ -1,0 +1,11 @@
+add_library(ades_harness
+  src/run_loop.cpp
+)
+add_library(ades::harness ALIAS ades_harness)
+target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ades_harness
+  PUBLIC ades::options ades::sim ades::renderer ades::ground_truth ades::pipeline
+  PRIVATE nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc opencv_imgcodecs)
+
+add_executable(ades src/main.cpp)
+target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11)

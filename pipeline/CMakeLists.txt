@@ -1,0 +1,8 @@
+add_library(ades_pipeline
+  src/polar_line.cpp
+  src/lane_detection.cpp
+)
+add_library(ades::pipeline ALIAS ades_pipeline)
+target_include_directories(ades_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Pixels only: OpenCV and Eigen, never sim, renderer or ground truth.
+target_link_libraries(ades_pipeline PUBLIC ades::options opencv_core opencv_imgproc Eigen3::Eigen)

@@ -1,0 +1,82 @@
+#pragma once
+/// Lane-marking detection of thesis Chapter 3: the colour remap of Table 3.2, the
+/// multiresolution Hough transform (MHT, Section 3.1.2) and the classical whole-ROI Hough
+/// baseline (Section 3.2.2). Pixels in, lines out.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ades/pipeline/frame.hpp"
+#include "ades/pipeline/polar_line.hpp"
+
+namespace ades::pipeline {
+
+/// Per-channel remap of Table 3.2. A pixel is a marking candidate when its remapped colour is
+/// white (1,1,1) or yellow (1,1,0), i.e. remapped red and green are both 1 (Section 3.2.1:
+/// "favors the white and yellow parts").
+struct RemapParams {
+  int low_max = 175;  ///< channel value, top of the 0 band, Table 3.2
+  int mid_max = 195;  ///< channel value, top of the (1,1,0) band, Table 3.2
+};
+
+/// Binary marking mask (CV_8UC1, 0 or 255) of a BGR image (CV_8UC3), same size.
+void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& p = {});
+
+/// Multiresolution Hough transform (Section 3.1.2, partitions of Section 3.2.1).
+struct MhtParams {
+  RemapParams remap;
+  int roi_rows = kLaneRoiRows;                 ///< px, bottom rows processed, Section 3.2.1
+  int partition_widths[3] = {32, 64, 128};     ///< px, top to bottom, Section 3.2.1
+  int partition_heights[3] = {32, 42, 42};     ///< px, top to bottom, Section 3.2.1
+  double theta_step_deg = 1.0;                 ///< deg, Hough resolution, Section 3.1.3
+  double rho_step_px = 1.0;                    ///< px, Hough resolution, Section 3.1.3
+  double min_partition_votes = 0.5;            ///< x partition height: weakest candidate kept (ours)
+  double group_theta_deg = 5.0;                ///< deg, grouping by slope, Section 3.1.2 (value ours)
+  double group_r_px = 15.0;                    ///< px, grouping by distance, Section 3.1.2 (value ours)
+  int max_lanes = 3;                           ///< most intense clusters kept, Section 3.1.2
+  double min_cluster_intensity = 60.0;         ///< votes, cluster threshold, Section 3.1.2 (value ours)
+};
+
+/// Classical Hough over the whole ROI (Section 3.2.2).
+struct ClassicalHoughParams {
+  RemapParams remap;
+  int roi_rows = kLaneRoiRows;          ///< px, same ROI as the MHT, Section 3.2.2
+  double theta_step_deg = 1.0;          ///< deg
+  double rho_step_px = 1.0;             ///< px
+  int top_lines = 10;                   ///< most intense lines merged, Section 3.2.2
+  double merge_theta_deg = 5.0;         ///< deg, merging by theta (value ours)
+  double merge_r_px = 15.0;             ///< px, merging by r (value ours)
+  int max_lanes = 3;                    ///< lines kept, Section 3.2.2
+  double min_line_votes = 30.0;         ///< votes, weakest Hough line considered (ours)
+};
+
+struct LaneResult {
+  /// Detected lane markings in the thesis' global reference (thesisReference(width, height)),
+  /// most intense first, at most max_lanes.
+  std::vector<PolarLine> lanes;
+  /// The candidates before grouping, in the same reference: one per partition that had one
+  /// (MHT), or the top Hough lines (classical).
+  std::vector<PolarLine> candidates;
+};
+
+/// MHT detection on a BGR frame (CV_8UC3, any size with at least roi_rows rows; the
+/// partitions tile the ROI from the left, the last one in a band may be narrower).
+LaneResult detectLanesMht(const cv::Mat& bgr, const MhtParams& p = {});
+/// Classical Hough detection on a BGR frame.
+LaneResult detectLanesClassical(const cv::Mat& bgr, const ClassicalHoughParams& p = {});
+
+/// The two detectors behind one interface, so the harness and benchmarks can run either.
+/// Implementations may keep scratch buffers between calls; they hold no other state.
+class LaneDetector {
+ public:
+  virtual ~LaneDetector() = default;
+  virtual LaneResult detect(const cv::Mat& bgr) = 0;
+  virtual std::string name() const = 0;  ///< "mht" or "classical", used as metrics keys
+};
+
+std::unique_ptr<LaneDetector> makeMhtDetector(const MhtParams& p = {});
+std::unique_ptr<LaneDetector> makeClassicalDetector(const ClassicalHoughParams& p = {});
+
+}  // namespace ades::pipeline

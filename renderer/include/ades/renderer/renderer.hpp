@@ -1,0 +1,48 @@
+#pragma once
+/// Offscreen OpenGL (OSMesa, llvmpipe, core profile: no X, no GPU) rendering of the world
+/// through the shared camera model, into 512x288 BGR frames.
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+#include "ades/sim/camera.hpp"
+#include "ades/sim/environment.hpp"
+#include "ades/sim/road_network.hpp"
+
+namespace ades::renderer {
+
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RenderParams {
+  int msaa_samples = 4;     ///< multisample anti-aliasing samples per pixel (1 = off)
+  double near_m = 0.3;      ///< m, near clip plane
+  double far_m = 500.0;     ///< m, far clip plane
+};
+
+class Renderer {
+ public:
+  /// Creates the offscreen context for frames of camera.width x camera.height.
+  explicit Renderer(const sim::CameraParams& camera, const RenderParams& p = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Builds the static scene once: ground, asphalt from the lane shapes and junctions,
+  /// markings from the boundaries. seed varies surface texture only.
+  void setScene(const sim::RoadNetwork& net, const sim::MarkingStyle& style, std::uint32_t seed);
+
+  /// Draws the scene through the camera. bgr becomes CV_8UC3 of the camera's size; it is
+  /// reallocated only when its size or type differ.
+  void render(const sim::PinholeCamera& camera, const sim::Lighting& light, cv::Mat& bgr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ades::renderer

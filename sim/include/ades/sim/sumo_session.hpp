@@ -1,0 +1,49 @@
+#pragma once
+/// RAII over libsumo in process. libsumo is process-global: at most one session exists at a
+/// time (a second constructor throws); run several processes for parallelism.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ades/sim/road_network.hpp"
+#include "ades/sim/scenario.hpp"
+#include "ades/sim/vehicle_pose.hpp"
+
+namespace ades::sim {
+
+/// Any failure reported by SUMO, with SUMO's own message.
+class SumoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SumoOptions {
+  std::string net_file;                 ///< .net.xml to load
+  std::uint32_t seed = 1;               ///< SUMO --seed
+  double step_length_s = 0.001;         ///< s, SUMO --step-length
+  std::vector<std::string> extra_args;  ///< appended to SUMO's command line
+};
+
+class SumoSession {
+ public:
+  explicit SumoSession(const SumoOptions& options);
+  ~SumoSession();
+  SumoSession(const SumoSession&) = delete;
+  SumoSession& operator=(const SumoSession&) = delete;
+
+  /// Inserts the ego vehicle ("ego") on its route now. Throws SumoError for an unknown or
+  /// disconnected route.
+  void addEgo(const EgoSpec& ego);
+  /// Advances SUMO until its time is >= t_s.
+  void stepTo(double t_s);
+  double time() const;
+  /// False before insertion and after the ego has left the network.
+  bool egoActive() const;
+  /// Ego state now. Throws SumoError when the ego is not active.
+  VehiclePose egoPose() const;
+  /// Lane, edge and junction geometry with the derived lane boundaries.
+  RoadNetwork network() const;
+};
+
+}  // namespace ades::sim

@@ -1,0 +1,1 @@
+# tests for ground_truth/ (ades_add_test calls)

@@ -1,0 +1,1 @@
+# tests for harness/ (ades_add_test calls)

@@ -1,0 +1,1 @@
+# tests for pipeline/ (ades_add_test calls)

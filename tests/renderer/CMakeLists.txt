@@ -1,0 +1,1 @@
+# tests for renderer/ (ades_add_test calls)
