@@ -1,5 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(ades_bench
+  bench_scene.cpp
   bench_lanes.cpp
   bench_render.cpp
 )

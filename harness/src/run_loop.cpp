@@ -1,1 +1,332 @@
-// placeholder: being written
+#include "ades/harness/run_loop.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "ades/ground_truth/lane_ground_truth.hpp"
+#include "ades/pipeline/lane_detection.hpp"
+#include "ades/renderer/renderer.hpp"
+#include "ades/sim/network_builder.hpp"
+#include "ades/sim/sumo_session.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ades::harness {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+StageTiming summarize(std::vector<double> v) {
+  StageTiming t;
+  if (v.empty()) return t;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    const double idx = q * (v.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(idx)), hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (v[hi] - v[lo]) * (idx - lo);
+  };
+  t.median_ms = at(0.5);
+  t.p95_ms = at(0.95);
+  return t;
+}
+
+// A temporary folder removed on scope exit (the generated network lives there).
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "ades-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary folder");
+    path = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// Writes a file next to its final name, then renames, so a reader never sees half of it.
+void writeAtomically(const fs::path& final_path, const std::string& text) {
+  const fs::path tmp = final_path.string() + ".partial";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+    f << text;
+    f.close();
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, final_path);
+}
+
+nlohmann::json rate(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+nlohmann::json laneJson(const ground_truth::LaneScoreTotals& t) {
+  return {{"tp", t.tp},
+          {"fn", t.fn},
+          {"fp", t.fp},
+          {"recall", rate(t.recall())},
+          {"precision", rate(t.precision())},
+          {"f1", rate(t.f1())}};
+}
+
+void drawLine(cv::Mat& img, const pipeline::PolarLine& l, const pipeline::PolarFrame& f, int top,
+              const cv::Scalar& colour, int thickness) {
+  cv::Point2d a, b;
+  if (pipeline::clipToRows(l, f, top, img.rows - 1, img.cols, a, b))
+    cv::line(img, a, b, colour, thickness, cv::LINE_AA);
+}
+
+struct Progress {
+  bool enabled, tty;
+  long total;
+  Clock::time_point start = Clock::now(), last = start;
+  int last_decile = -1;
+  void update(const std::string& name, long done, bool final = false) {
+    if (!enabled) return;
+    const auto now = Clock::now();
+    const double el = std::chrono::duration<double>(now - start).count();
+    const double fps = el > 0 ? done / el : 0.0;
+    const int pct = total > 0 ? static_cast<int>(100 * done / total) : 100;
+    if (tty) {
+      if (!final && now - last < std::chrono::milliseconds(250)) return;
+      last = now;
+      std::fprintf(stderr, "\r[ades] %s: frame %ld/%ld (%3d%%) %6.1f fps", name.c_str(), done,
+                   total, pct, fps);
+      if (final) std::fputc('\n', stderr);
+    } else {
+      const int decile = pct / 10;
+      if (decile == last_decile && !final) return;
+      last_decile = decile;
+      std::fprintf(stderr, "[ades] %s: frame %ld/%ld (%d%%) %.1f fps\n", name.c_str(), done, total,
+                   pct, fps);
+    }
+    std::fflush(stderr);
+  }
+};
+
+}  // namespace
+
+RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
+  RunResult res;
+  res.scenario = sc.name;
+  const double dt = 1.0 / pipeline::kFrameRateHz;
+  res.frames_planned = static_cast<long>(std::floor(sc.duration_s / dt + 1e-9));
+  if (opt.max_frames >= 0) res.frames_planned = std::min(res.frames_planned, opt.max_frames);
+
+  TempDir work;
+  const std::string net_file = sim::buildNetwork(sc.network, work.path.string(), sc.seed);
+
+  sim::SumoOptions so;
+  so.net_file = net_file;
+  so.seed = sc.seed;
+  so.step_length_s = sc.sumo_step_s;
+  sim::SumoSession session(so);
+  session.addEgo(sc.ego);
+  // SUMO inserts the ego on the next step; frame 0 is the first step it is on the road.
+  for (int i = 0; i < 1000 && !session.egoActive(); ++i)
+    session.stepTo(session.time() + sc.sumo_step_s);
+  if (!session.egoActive()) throw sim::SumoError("the ego vehicle could not be inserted");
+  const double t0 = session.time();
+
+  const sim::RoadNetwork net = session.network();
+  renderer::Renderer renderer(sc.camera);
+  renderer.setScene(net, sc.markings, sc.seed);
+  sim::PinholeCamera camera(sc.camera);
+  auto mht = pipeline::makeMhtDetector();
+  auto classical = pipeline::makeClassicalDetector();
+  const pipeline::PolarFrame ref = pipeline::thesisReference(sc.camera.width, sc.camera.height);
+  const int roi_top = sc.camera.height - pipeline::kLaneRoiRows;
+
+  fs::path out_dir;
+  fs::path video_tmp;
+  cv::VideoWriter video;
+  if (opt.write_outputs || opt.write_video) {
+    out_dir = opt.out_dir.empty() ? fs::path("out") / sc.name : fs::path(opt.out_dir);
+    fs::create_directories(out_dir);
+    res.out_dir = out_dir.string();
+  }
+  if (opt.write_video) {
+    video_tmp = out_dir / "video.partial.mp4";
+    video.open(video_tmp.string(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+               pipeline::kFrameRateHz, cv::Size(sc.camera.width, sc.camera.height));
+    if (!video.isOpened())
+      video.open(video_tmp.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                 pipeline::kFrameRateHz, cv::Size(sc.camera.width, sc.camera.height));
+    if (!video.isOpened())
+      throw std::runtime_error("cannot open a video writer for " + video_tmp.string());
+  }
+
+  std::ostringstream csv;
+  csv << std::setprecision(10);
+  csv << "frame,time_s,x_m,y_m,z_m,heading_rad,speed_mps,lane_id,lane_index,lateral_offset_m,"
+         "gt_lanes,gt_ego_lanes,mht_detections,mht_tp,mht_fn,mht_fp,classical_detections,"
+         "classical_tp,classical_fn,classical_fp\n";
+
+  std::map<std::string, std::vector<double>> times;
+  for (const char* k :
+       {"sim", "render", "ground_truth", "lanes_mht", "lanes_classical", "score", "total"})
+    times[k].reserve(res.frames_planned);
+  Progress progress{opt.progress, static_cast<bool>(isatty(STDERR_FILENO)), res.frames_planned};
+  cv::Mat frame;
+  double loop_ms = 0.0;
+  for (long k = 0; k < res.frames_planned; ++k) {
+    const auto t_start = Clock::now();
+    auto t = t_start;
+    if (k > 0) session.stepTo(t0 + k * dt);
+    if (!session.egoActive()) {
+      res.ended_early = true;
+      break;
+    }
+    const sim::VehiclePose pose = session.egoPose();
+    camera.setVehiclePose(pose);
+    times["sim"].push_back(msSince(t));
+
+    t = Clock::now();
+    renderer.render(camera, sc.lighting, frame);
+    times["render"].push_back(msSince(t));
+
+    t = Clock::now();
+    const auto gt = ground_truth::computeLaneGroundTruth(net, camera, pose);
+    times["ground_truth"].push_back(msSince(t));
+
+    t = Clock::now();
+    const pipeline::LaneResult rm = mht->detect(frame);
+    times["lanes_mht"].push_back(msSince(t));
+    t = Clock::now();
+    const pipeline::LaneResult rc = classical->detect(frame);
+    times["lanes_classical"].push_back(msSince(t));
+
+    t = Clock::now();
+    const auto sm = ground_truth::scoreLanes(gt, rm.lanes);
+    const auto scl = ground_truth::scoreLanes(gt, rc.lanes);
+    res.mht.add(sm);
+    res.classical.add(scl);
+    times["score"].push_back(msSince(t));
+    const double total = msSince(t_start);
+    times["total"].push_back(total);
+    loop_ms += total;
+
+    res.gt_boundaries += static_cast<long>(gt.size());
+    const long ego_lanes =
+        std::count_if(gt.begin(), gt.end(), [](const auto& g) { return g.bounds_ego; });
+    csv << k << ',' << pose.time_s << ',' << pose.x_m << ',' << pose.y_m << ',' << pose.z_m << ','
+        << pose.heading_rad << ',' << pose.speed_mps << ',' << pose.lane_id << ','
+        << pose.lane_index << ',' << pose.lateral_offset_m << ',' << gt.size() << ',' << ego_lanes
+        << ',' << rm.lanes.size() << ',' << sm.tp << ',' << sm.fn << ',' << sm.fp << ','
+        << rc.lanes.size() << ',' << scl.tp << ',' << scl.fn << ',' << scl.fp << '\n';
+
+    if (video.isOpened()) {
+      cv::Mat vis = frame.clone();
+      cv::line(vis, {0, roi_top}, {vis.cols - 1, roi_top}, {128, 128, 128}, 1);
+      for (const auto& g : gt) {
+        std::vector<cv::Point> pts;
+        for (const auto& q : g.image_polyline) pts.emplace_back(cvRound(q.x), cvRound(q.y));
+        cv::polylines(vis, pts, false, {0, 255, 0}, 1, cv::LINE_AA);
+      }
+      for (const auto& l : rc.lanes) drawLine(vis, l, ref, roi_top, {255, 128, 0}, 1);
+      for (const auto& l : rm.lanes) drawLine(vis, l, ref, roi_top, {0, 0, 255}, 2);
+      char text[160];
+      std::snprintf(text, sizeof text, "%s  t=%.2fs  GT %zu  MHT tp%d fn%d fp%d  HT tp%d fn%d fp%d",
+                    sc.name.c_str(), pose.time_s - t0, gt.size(), sm.tp, sm.fn, sm.fp, scl.tp,
+                    scl.fn, scl.fp);
+      cv::putText(vis, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 3, cv::LINE_AA);
+      cv::putText(vis, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {255, 255, 255}, 1,
+                  cv::LINE_AA);
+      cv::putText(vis, "green: ground truth  red: MHT  blue: classical HT", {6, 32},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.35, {255, 255, 255}, 1, cv::LINE_AA);
+      video.write(vis);
+    }
+    res.frames = k + 1;
+    progress.update(sc.name, res.frames);
+  }
+  progress.update(sc.name, res.frames, true);
+  if (res.ended_early && opt.progress)
+    std::fprintf(stderr, "[ades] %s: the ego left the network after %ld of %ld frames\n",
+                 sc.name.c_str(), res.frames, res.frames_planned);
+
+  for (auto& [k, v] : times) res.timing[k] = summarize(v);
+  res.loop_fps = loop_ms > 0 ? res.frames / (loop_ms / 1000.0) : 0.0;
+
+  nlohmann::json m;
+  m["scenario"] = sc.name;
+  m["frames"] = res.frames;
+  m["frames_planned"] = res.frames_planned;
+  m["ended_early"] = res.ended_early;
+  m["seed"] = sc.seed;
+  m["lanes"] = {{"mht", laneJson(res.mht)},
+                {"classical", laneJson(res.classical)},
+                {"gt_boundaries", res.gt_boundaries}};
+  nlohmann::json tj;
+  for (const auto& [k, v] : res.timing) tj[k] = {{"median", v.median_ms}, {"p95", v.p95_ms}};
+  m["timing_ms"] = tj;
+  m["loop_fps"] = res.loop_fps;
+  res.metrics_json = m.dump(2) + "\n";
+
+  if (video.isOpened()) {
+    video.release();
+    fs::rename(video_tmp, out_dir / "video.mp4");
+  }
+  if (opt.write_outputs) {
+    writeAtomically(out_dir / "frames.csv", csv.str());
+    writeAtomically(out_dir / "metrics.json", res.metrics_json);
+  }
+  return res;
+}
+
+void printSummary(const RunResult& r, std::ostream& os) {
+  auto pct = [](double v) {
+    std::ostringstream s;
+    if (std::isfinite(v))
+      s << std::fixed << std::setprecision(3) << v;
+    else
+      s << "n/a";
+    return s.str();
+  };
+  os << "scenario " << r.scenario << ": " << r.frames << " frames"
+     << (r.ended_early ? " (ego left the network early)" : "") << ", " << r.gt_boundaries
+     << " ground-truth boundaries\n\n";
+  os << std::left << std::setw(12) << "lanes" << std::right << std::setw(8) << "tp" << std::setw(8)
+     << "fn" << std::setw(8) << "fp" << std::setw(10) << "recall" << std::setw(11) << "precision"
+     << std::setw(8) << "f1"
+     << "\n";
+  for (const auto& [name, t] : {std::pair{"mht", &r.mht}, std::pair{"classical", &r.classical}}) {
+    os << std::left << std::setw(12) << name << std::right << std::setw(8) << t->tp << std::setw(8)
+       << t->fn << std::setw(8) << t->fp << std::setw(10) << pct(t->recall()) << std::setw(11)
+       << pct(t->precision()) << std::setw(8) << pct(t->f1()) << "\n";
+  }
+  os << "\n"
+     << std::left << std::setw(16) << "timing (ms)" << std::right << std::setw(10) << "median"
+     << std::setw(10) << "p95"
+     << "\n";
+  for (const char* k :
+       {"sim", "render", "ground_truth", "lanes_mht", "lanes_classical", "score", "total"}) {
+    auto it = r.timing.find(k);
+    if (it == r.timing.end()) continue;
+    os << std::left << std::setw(16) << k << std::right << std::fixed << std::setprecision(3)
+       << std::setw(10) << it->second.median_ms << std::setw(10) << it->second.p95_ms << "\n";
+  }
+  os << std::defaultfloat << "\nloop throughput: " << std::fixed << std::setprecision(1)
+     << r.loop_fps << " frames/s" << std::defaultfloat << "\n";
+  if (!r.out_dir.empty()) os << "outputs: " << r.out_dir << "\n";
+}
+
+}  // namespace ades::harness

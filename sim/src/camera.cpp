@@ -23,14 +23,12 @@ void PinholeCamera::setVehiclePose(const VehiclePose& pose) {
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
   const Eigen::Vector3d forward(c, s, 0), left(-s, c, 0);
   const Eigen::Vector3d pos = Eigen::Vector3d(pose.x_m, pose.y_m, pose.z_m) +
-                              params_.forward_offset_m * forward +
-                              params_.lateral_offset_m * left +
+                              params_.forward_offset_m * forward + params_.lateral_offset_m * left +
                               Eigen::Vector3d(0, 0, params_.mount_height_m);
   setPose(pos, pose.heading_rad, pose.slope_rad + params_.pitch_deg * kDegToRad);
 }
 
-void PinholeCamera::setPose(const Eigen::Vector3d& position, double heading_rad,
-                            double pitch_rad) {
+void PinholeCamera::setPose(const Eigen::Vector3d& position, double heading_rad, double pitch_rad) {
   position_ = position;
   const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
   const double ch = std::cos(heading_rad), sh = std::sin(heading_rad);

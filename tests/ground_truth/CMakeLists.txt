@@ -1,1 +1,3 @@
-# tests for ground_truth/ (ades_add_test calls)
+ades_add_test(test_ground_truth
+  SOURCES test_lane_ground_truth.cpp test_lane_scoring.cpp
+  LIBS ades::ground_truth)

@@ -1,0 +1,49 @@
+#pragma once
+/// The run loop: per frame, step SUMO, render, compute ground truth, detect, score.
+#include <functional>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "ades/ground_truth/lane_scoring.hpp"
+#include "ades/sim/scenario.hpp"
+
+namespace ades::harness {
+
+struct RunOptions {
+  std::string out_dir;        ///< output folder; empty: out/<scenario name>
+  bool write_outputs = true;  ///< metrics.json and frames.csv (tests may score only)
+  bool write_video = false;   ///< video.mp4 with ground truth and detections drawn
+  long max_frames = -1;       ///< frames to score; -1: the scenario's duration
+  bool progress = true;       ///< progress lines on stderr
+};
+
+/// Median and 95th percentile of a stage's per-frame time.
+struct StageTiming {
+  double median_ms = 0.0;  ///< ms
+  double p95_ms = 0.0;     ///< ms
+};
+
+struct RunResult {
+  std::string scenario;
+  long frames = 0;           ///< frames scored
+  long frames_planned = 0;   ///< frames the duration asks for
+  bool ended_early = false;  ///< the ego left the network before the duration
+  ground_truth::LaneScoreTotals mht;
+  ground_truth::LaneScoreTotals classical;
+  long gt_boundaries = 0;                     ///< ground-truth boundaries over all frames
+  std::map<std::string, StageTiming> timing;  ///< keys as in metrics.json timing_ms
+  double loop_fps = 0.0;                      ///< frames / time in the loop (all stages, no video)
+  std::string out_dir;                        ///< where outputs went (empty when none)
+  std::string metrics_json;                   ///< the metrics.json text
+};
+
+/// Runs a scenario. Throws sim::NetworkBuildError, sim::SumoError, renderer::RenderError or
+/// std::runtime_error (output files); never leaves a partial metrics.json or frames.csv.
+RunResult runScenario(const sim::Scenario& scenario, const RunOptions& options = {});
+
+/// The human summary table.
+void printSummary(const RunResult& r, std::ostream& os);
+
+}  // namespace ades::harness
