@@ -84,10 +84,10 @@ std::vector<Eigen::Vector3d> offsetPolyline(const std::vector<Eigen::Vector3d>& 
   out.reserve(line.size());
   const size_t n = line.size();
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d n_prev =
-        i > 0 ? leftNormal(line[i - 1], line[i]) : Eigen::Vector2d::Zero();
-    const Eigen::Vector2d n_next =
-        i + 1 < n ? leftNormal(line[i], line[i + 1]) : Eigen::Vector2d::Zero();
+    // Normals of the nearest segments of non-zero length, so repeated vertices keep the mitre.
+    Eigen::Vector2d n_prev = Eigen::Vector2d::Zero(), n_next = Eigen::Vector2d::Zero();
+    for (size_t j = i; j > 0 && n_prev.isZero(); --j) n_prev = leftNormal(line[j - 1], line[j]);
+    for (size_t j = i; j + 1 < n && n_next.isZero(); ++j) n_next = leftNormal(line[j], line[j + 1]);
     Eigen::Vector2d m = n_prev + n_next;
     double scale = 1.0;
     if (m.norm() < 1e-9) {
@@ -153,7 +153,8 @@ std::vector<LaneBoundary> deriveBoundaries(const RoadNetwork& net) {
         b.right_lane = r.id;
         const EdgeGeometry* opp = e.opposite_edge.empty() ? nullptr : net.findEdge(e.opposite_edge);
         if (opp && !opp->lanes.empty()) {
-          if (opp->id < e.id) continue;  // the pair's centre line is emitted once
+          // The pair's centre line is emitted once, by the edge whose id sorts first.
+          if (opp->opposite_edge == e.id && opp->id < e.id) continue;
           b.type = MarkingType::kCentre;
           b.left_lane = laneAt(net, *opp, opp->lanes.size() - 1).id;
         } else {

@@ -1,1 +1,538 @@
-// placeholder: being written
+#include "ades/sim/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <climits>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+namespace ades::sim {
+
+ScenarioError::ScenarioError(std::string file, int line, int column, std::string field,
+                             std::string what)
+    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                         field + ": " + what),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      field_(std::move(field)) {}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) {
+    if (!out.empty()) out += ", ";
+    out += s;
+  }
+  return out;
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// An interval of accepted values; hi = +inf means unbounded above.
+struct Range {
+  double lo;
+  double hi;
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool contains(double v) const {
+    // Written so that NaN is never contained.
+    const bool above = lo_open ? v > lo : v >= lo;
+    const bool below = hi_open ? v < hi : v <= hi;
+    return above && below;
+  }
+  std::string describe() const {
+    if (lo == -kInf && hi == kInf) return "(finite)";
+    if (hi == kInf) return (lo_open ? "> " : ">= ") + formatNumber(lo);
+    return std::string("in ") + (lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
+           (hi_open ? ")" : "]");
+  }
+};
+
+/// One key/value pair of a map, with the dotted path of the value.
+struct Entry {
+  YAML::Node key;
+  YAML::Node value;
+  std::string path;
+};
+
+/// Reports problems at a node of the file being read.
+class Reporter {
+ public:
+  explicit Reporter(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& field,
+                         const std::string& what) const {
+    // yaml-cpp marks are 0-based; a null mark (no position known) is reported at 1:1.
+    const int line = mark.is_null() ? 1 : mark.line + 1;
+    const int column = mark.is_null() ? 1 : mark.column + 1;
+    throw ScenarioError(file_, line, column, field, what);
+  }
+  [[noreturn]] void failAt(const YAML::Node& node, const std::string& field,
+                           const std::string& what) const {
+    fail(node.Mark(), field, what);
+  }
+  /// Errors about a value are reported at the value, except an empty value (`key:` with nothing
+  /// after it), which has no position of its own and is reported at its key.
+  [[noreturn]] void failValue(const Entry& e, const std::string& what) const {
+    const YAML::Mark vm = e.value.Mark();
+    const YAML::Mark km = e.key.Mark();
+    if (e.value.IsNull() && (vm.is_null() || vm.line != km.line)) fail(km, e.path, what);
+    fail(vm, e.path, what);
+  }
+
+ private:
+  std::string file_;
+};
+
+/// A map whose keys have been checked against the keys it may hold.
+class MapView {
+ public:
+  MapView(const Reporter& rep, const YAML::Node& map, std::string path,
+          const std::vector<std::string>& allowed)
+      : rep_(rep), map_(map), path_(std::move(path)) {
+    for (const auto& kv : map) {
+      // Copies: the iterator's pair is a temporary.
+      const YAML::Node key = kv.first;
+      if (!key.IsScalar()) rep_.failAt(key, pathOf("?"), "expected a key name (a string)");
+      const std::string name = key.Scalar();
+      bool known = false;
+      for (const std::string& a : allowed) known = known || a == name;
+      if (!known) {
+        rep_.failAt(key, pathOf(name),
+                    "unknown key '" + name + "'; expected one of: " + join(allowed));
+      }
+      for (const Entry& prev : entries_) {
+        if (prev.key.Scalar() == name) {
+          rep_.failAt(key, pathOf(name),
+                      "duplicate key '" + name + "' (first given at line " +
+                          std::to_string(prev.key.Mark().line + 1) + ")");
+        }
+      }
+      entries_.push_back({key, kv.second, pathOf(name)});
+    }
+  }
+
+  std::optional<Entry> get(const std::string& key) const {
+    for (const Entry& e : entries_) {
+      if (e.key.Scalar() == key) return e;
+    }
+    return std::nullopt;
+  }
+  Entry require(const std::string& key) const {
+    if (auto e = get(key)) return *e;
+    rep_.failAt(map_, pathOf(key), "missing required key '" + key + "'");
+  }
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  std::string pathOf(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+
+  const Reporter& rep_;
+  YAML::Node map_;
+  std::string path_;
+  std::vector<Entry> entries_;
+};
+
+/// Typed reads of entry values; each reports a failure at the value.
+class Reader {
+ public:
+  Reader(const Reporter& rep, fs::path dir) : rep_(rep), dir_(std::move(dir)) {}
+
+  const Reporter& reporter() const { return rep_; }
+
+  MapView map(const Entry& e, const std::vector<std::string>& allowed) const {
+    if (!e.value.IsMap()) rep_.failValue(e, "expected a map with keys: " + join(allowed));
+    return MapView(rep_, e.value, e.path, allowed);
+  }
+
+  double number(const Entry& e, const Range& r) const {
+    double v = 0.0;
+    // A quoted scalar (tag "!") is a string, not a number.
+    if (!e.value.IsScalar() || e.value.Tag() == "!" || !YAML::convert<double>::decode(e.value, v)) {
+      rep_.failValue(e, "expected a number " + r.describe());
+    }
+    if (!std::isfinite(v) || !r.contains(v)) rep_.failValue(e, "expected a number " + r.describe());
+    return v;
+  }
+
+  long long integer(const Entry& e, long long lo, long long hi) const {
+    const std::string expected = hi == INT_MAX ? "expected an integer >= " + std::to_string(lo)
+                                               : "expected an integer in [" + std::to_string(lo) +
+                                                     ", " + std::to_string(hi) + "]";
+    long long v = 0;
+    if (!e.value.IsScalar() || e.value.Tag() == "!" ||
+        !YAML::convert<long long>::decode(e.value, v) || v < lo || v > hi) {
+      rep_.failValue(e, expected);
+    }
+    return v;
+  }
+
+  bool boolean(const Entry& e) const {
+    bool v = false;
+    if (!e.value.IsScalar() || e.value.Tag() == "!" || !YAML::convert<bool>::decode(e.value, v)) {
+      rep_.failValue(e, "expected a boolean (true or false)");
+    }
+    return v;
+  }
+
+  std::string string(const Entry& e, const std::string& expected) const {
+    if (!e.value.IsScalar() || e.value.Scalar().empty()) rep_.failValue(e, "expected " + expected);
+    return e.value.Scalar();
+  }
+
+  /// A file path, resolved against the scenario's folder; the file must exist.
+  std::string file(const Entry& e) const {
+    const std::string s = string(e, "a file path");
+    fs::path p(s);
+    if (p.is_relative()) p = dir_ / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) rep_.failValue(e, "file not found: " + p.string());
+    return p.string();
+  }
+
+ private:
+  const Reporter& rep_;
+  fs::path dir_;
+};
+
+bool isNameChar(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-';
+}
+
+bool isOptionChar(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '-';
+}
+
+const std::vector<std::string> kTopKeys = {"name",   "seed",     "duration_s", "network", "ego",
+                                           "camera", "lighting", "markings",   "sumo",
+                                           "expect"};
+const std::vector<std::string> kExpectKeys = {"min", "max"};
+const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate"};
+const std::vector<std::string> kNetgenerateKeys = {"type", "options"};
+const std::vector<std::string> kNetgenerateTypes = {"grid", "spider", "rand"};
+const std::vector<std::string> kEgoKeys = {"route", "depart_speed_mps", "max_speed_mps",
+                                           "depart_pos_m", "depart_lane"};
+const std::vector<std::string> kCameraKeys = {"resolution", "hfov_deg",         "mount_height_m",
+                                              "pitch_deg",  "forward_offset_m", "lateral_offset_m"};
+const std::vector<std::string> kLightingKeys = {
+    "preset",  "sun_elevation_deg", "sun_azimuth_deg", "sun_intensity",
+    "ambient", "exposure",          "fog_density",     "rain"};
+const std::vector<std::string> kMarkingKeys = {"preset", "line_width_m", "dash_length_m",
+                                               "gap_length_m", "centre_dashed"};
+const std::vector<std::string> kSumoKeys = {"step_length_s"};
+const char* const kNetworkForms = "nodes + edges, net, netgenerate";
+
+NetworkSpec readNetwork(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  if (!e.value.IsMap()) {
+    rep.failValue(e, std::string("expected a map with exactly one of: ") + kNetworkForms);
+  }
+  const MapView m(rep, e.value, e.path, kNetworkKeys);
+
+  // Which form each key belongs to; a second form is reported at its first key.
+  auto formOf = [](const std::string& key) {
+    return key == "nodes" || key == "edges" ? std::string("nodes + edges") : key;
+  };
+  std::string form;
+  std::string form_key;
+  for (const Entry& k : m.entries()) {
+    const std::string f = formOf(k.key.Scalar());
+    if (form.empty()) {
+      form = f;
+      form_key = k.key.Scalar();
+    } else if (f != form) {
+      rep.failAt(k.key, k.path,
+                 "only one network form is allowed, but '" + form_key +
+                     "' is given too; expected exactly one of: " + kNetworkForms);
+    }
+  }
+  if (form.empty())
+    rep.failAt(e.value, e.path, std::string("expected exactly one of: ") + kNetworkForms);
+
+  NetworkSpec net;
+  if (form == "net") {
+    net.kind = NetworkSpec::Kind::kNetFile;
+    net.net_file = rd.file(m.require("net"));
+  } else if (form == "nodes + edges") {
+    net.kind = NetworkSpec::Kind::kPlainXml;
+    net.node_file = rd.file(m.require("nodes"));
+    net.edge_file = rd.file(m.require("edges"));
+  } else {
+    net.kind = NetworkSpec::Kind::kNetgenerate;
+    const MapView g = rd.map(m.require("netgenerate"), kNetgenerateKeys);
+    const Entry type = g.require("type");
+    net.netgenerate_type = rd.string(type, "a netgenerate type (" + join(kNetgenerateTypes) + ")");
+    bool known = false;
+    for (const std::string& t : kNetgenerateTypes) known = known || t == net.netgenerate_type;
+    if (!known) {
+      rep.failValue(type, "unknown netgenerate type '" + net.netgenerate_type +
+                              "'; expected one of: " + join(kNetgenerateTypes));
+    }
+    if (auto opts = g.get("options")) {
+      if (!opts->value.IsMap()) rep.failValue(*opts, "expected a map of netgenerate options");
+      std::vector<std::string> seen;
+      for (const auto& kv : opts->value) {
+        const YAML::Node key = kv.first;
+        if (!key.IsScalar()) rep.failAt(key, opts->path + ".?", "expected an option name");
+        const std::string name = key.Scalar();
+        const Entry opt{key, kv.second, opts->path + "." + name};
+        bool ok = !name.empty();
+        for (char c : name) ok = ok && isOptionChar(c);
+        if (!ok) rep.failAt(key, opt.path, "expected an option name matching [a-z0-9.-]+");
+        for (const std::string& s : seen) {
+          if (s == name) rep.failAt(key, opt.path, "duplicate key '" + name + "'");
+        }
+        seen.push_back(name);
+        if (!opt.value.IsScalar()) {
+          rep.failValue(opt, "expected a scalar option value (number, string or boolean)");
+        }
+        net.netgenerate_options.emplace_back(name, opt.value.Scalar());
+      }
+    }
+  }
+  return net;
+}
+
+EgoSpec readEgo(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  const MapView m = rd.map(e, kEgoKeys);
+  EgoSpec ego;
+
+  const Entry route = m.require("route");
+  if (!route.value.IsSequence()) rep.failValue(route, "expected a list of edge ids");
+  if (route.value.size() == 0) rep.failValue(route, "expected a non-empty list of edge ids");
+  for (auto it = route.value.begin(); it != route.value.end(); ++it) {
+    const YAML::Node id = *it;
+    const Entry item{route.key, id, route.path + "[" + std::to_string(ego.route.size()) + "]"};
+    ego.route.push_back(rd.string(item, "an edge id (a non-empty string)"));
+  }
+
+  const Range speed{0.0, 70.0};
+  const Range max_speed{0.0, 70.0, true, false};
+  std::optional<Entry> depart_speed = m.get("depart_speed_mps");
+  if (depart_speed) ego.depart_speed_mps = rd.number(*depart_speed, speed);
+  if (auto v = m.get("max_speed_mps")) ego.max_speed_mps = rd.number(*v, max_speed);
+  if (ego.depart_speed_mps > ego.max_speed_mps) {
+    // Only reachable when depart_speed_mps was given (the default is 0).
+    rep.failValue(*depart_speed,
+                  "expected a number <= max_speed_mps (" + formatNumber(ego.max_speed_mps) + ")");
+  }
+  if (auto v = m.get("depart_pos_m")) ego.depart_pos_m = rd.number(*v, Range{0.0, kInf});
+  if (auto v = m.get("depart_lane")) ego.depart_lane = static_cast<int>(rd.integer(*v, 0, INT_MAX));
+  return ego;
+}
+
+CameraParams readCamera(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  const MapView m = rd.map(e, kCameraKeys);
+  CameraParams cam;
+  if (auto r = m.get("resolution")) {
+    const std::string expected = "expected [" + std::to_string(pipeline::kFrameWidth) + ", " +
+                                 std::to_string(pipeline::kFrameHeight) +
+                                 "] (Table 3.1: the pipeline's frame size)";
+    const YAML::Node& v = r->value;
+    std::vector<long long> wh;
+    bool ok = v.IsSequence() && v.size() == 2;
+    for (auto it = v.begin(); ok && it != v.end(); ++it) {
+      long long n = 0;
+      ok = it->IsScalar() && YAML::convert<long long>::decode(*it, n);
+      wh.push_back(n);
+    }
+    ok = ok && wh[0] == pipeline::kFrameWidth && wh[1] == pipeline::kFrameHeight;
+    if (!ok) rep.failValue(*r, expected);
+  }
+  if (auto v = m.get("hfov_deg")) cam.hfov_deg = rd.number(*v, Range{20.0, 120.0});
+  if (auto v = m.get("mount_height_m")) cam.mount_height_m = rd.number(*v, Range{0.3, 5.0});
+  if (auto v = m.get("pitch_deg")) cam.pitch_deg = rd.number(*v, Range{-30.0, 30.0});
+  if (auto v = m.get("forward_offset_m")) cam.forward_offset_m = rd.number(*v, Range{-10.0, 5.0});
+  if (auto v = m.get("lateral_offset_m")) cam.lateral_offset_m = rd.number(*v, Range{-3.0, 3.0});
+  return cam;
+}
+
+/// A preset name: a scalar naming one of names, else an error at the value.
+std::string readPresetName(const Reader& rd, const Entry& e, const std::string& what,
+                           const std::vector<std::string>& names) {
+  const std::string name = rd.string(e, "a " + what + " preset name (" + join(names) + ")");
+  for (const std::string& n : names) {
+    if (n == name) return name;
+  }
+  rd.reporter().failValue(
+      e, "unknown " + what + " preset '" + name + "'; expected one of: " + join(names));
+}
+
+Lighting readLighting(const Reader& rd, const Entry& e) {
+  const std::vector<std::string> names = lightingPresetNames();
+  if (e.value.IsScalar()) return lightingPreset(readPresetName(rd, e, "lighting", names));
+  if (!e.value.IsMap()) {
+    rd.reporter().failValue(e, "expected a preset name (" + join(names) +
+                                   ") or a map with keys: " + join(kLightingKeys));
+  }
+  const MapView m(rd.reporter(), e.value, e.path, kLightingKeys);
+  Lighting l = lightingPreset("day");
+  if (auto p = m.get("preset")) l = lightingPreset(readPresetName(rd, *p, "lighting", names));
+  const Range level{0.0, 10.0};
+  if (auto v = m.get("sun_elevation_deg")) l.sun_elevation_deg = rd.number(*v, Range{-90.0, 90.0});
+  if (auto v = m.get("sun_azimuth_deg")) {
+    l.sun_azimuth_deg = rd.number(*v, Range{0.0, 360.0, false, true});
+  }
+  if (auto v = m.get("sun_intensity")) l.sun_intensity = rd.number(*v, level);
+  if (auto v = m.get("ambient")) l.ambient = rd.number(*v, level);
+  if (auto v = m.get("exposure")) l.exposure = rd.number(*v, level);
+  if (auto v = m.get("fog_density")) l.fog_density = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("rain")) l.rain = rd.number(*v, Range{0.0, 1.0});
+  return l;
+}
+
+MarkingStyle readMarkings(const Reader& rd, const Entry& e) {
+  const std::vector<std::string> names = markingPresetNames();
+  if (e.value.IsScalar()) return markingPreset(readPresetName(rd, e, "markings", names));
+  if (!e.value.IsMap()) {
+    rd.reporter().failValue(e, "expected a preset name (" + join(names) +
+                                   ") or a map with keys: " + join(kMarkingKeys));
+  }
+  const MapView m(rd.reporter(), e.value, e.path, kMarkingKeys);
+  MarkingStyle s = markingPreset("standard");
+  if (auto p = m.get("preset")) s = markingPreset(readPresetName(rd, *p, "markings", names));
+  if (auto v = m.get("line_width_m")) s.line_width_m = rd.number(*v, Range{0.05, 0.5, true, false});
+  if (auto v = m.get("dash_length_m")) {
+    s.dash_length_m = rd.number(*v, Range{0.0, 20.0, true, false});
+  }
+  if (auto v = m.get("gap_length_m")) s.gap_length_m = rd.number(*v, Range{0.0, 50.0, true, false});
+  if (auto v = m.get("centre_dashed")) s.centre_dashed = rd.boolean(*v);
+  return s;
+}
+
+bool isMetricPath(const std::string& s) {
+  if (s.empty() || s.front() == '.' || s.back() == '.') return false;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+                    (c == '.' && s[i - 1] != '.');
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::vector<Expectation> readExpectations(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  if (!e.value.IsMap()) {
+    rep.failValue(e, "expected a map of metric paths to {min: x, max: y}");
+  }
+  std::vector<Expectation> out;
+  for (const auto& kv : e.value) {
+    const YAML::Node key = kv.first;
+    const YAML::Node value = kv.second;
+    const std::string name = key.IsScalar() ? key.Scalar() : std::string();
+    const std::string path = e.path + "." + name;
+    if (!isMetricPath(name)) {
+      rep.failAt(key, path, "expected a metrics.json path such as lanes.mht.recall");
+    }
+    for (const Expectation& prev : out) {
+      if (prev.metric == name) rep.failAt(key, path, "duplicate expectation '" + name + "'");
+    }
+    const Entry entry{key, value, path};
+    const MapView m = rd.map(entry, kExpectKeys);
+    Expectation x;
+    x.metric = name;
+    x.line = key.Mark().line + 1;
+    x.column = key.Mark().column + 1;
+    const Range any{-kInf, kInf, true, true};
+    if (auto v = m.get("min")) x.min = rd.number(*v, any);
+    if (auto v = m.get("max")) x.max = rd.number(*v, any);
+    if (!m.get("min") && !m.get("max")) rep.failValue(entry, "expected at least one of: min, max");
+    if (x.min > x.max) rep.failValue(entry, "expected min <= max");
+    out.push_back(x);
+  }
+  return out;
+}
+
+Scenario readScenario(const Reporter& rep, const YAML::Node& root, const fs::path& abs_file) {
+  if (!root.IsMap()) rep.failAt(root, "(root)", "expected a map with keys: " + join(kTopKeys));
+  const Reader rd(rep, abs_file.parent_path());
+  const MapView m(rep, root, "", kTopKeys);
+
+  Scenario sc;
+  sc.source_file = abs_file.string();
+
+  const Entry name = m.require("name");
+  const std::string name_expected = "a name of letters, digits, '_' and '-' ([A-Za-z0-9_-]+)";
+  sc.name = rd.string(name, name_expected);
+  for (char c : sc.name) {
+    if (!isNameChar(c)) rep.failValue(name, "expected " + name_expected);
+  }
+  sc.seed = static_cast<std::uint32_t>(rd.integer(m.require("seed"), 0, 4294967295LL));
+  sc.duration_s = rd.number(m.require("duration_s"), Range{0.0, 3600.0, true, false});
+  sc.network = readNetwork(rd, m.require("network"));
+  sc.ego = readEgo(rd, m.require("ego"));
+  if (auto c = m.get("camera")) sc.camera = readCamera(rd, *c);
+  sc.lighting = lightingPreset("day");
+  if (auto l = m.get("lighting")) sc.lighting = readLighting(rd, *l);
+  sc.markings = markingPreset("standard");
+  if (auto k = m.get("markings")) sc.markings = readMarkings(rd, *k);
+  if (auto s = m.get("sumo")) {
+    const MapView sm = rd.map(*s, kSumoKeys);
+    if (auto v = sm.get("step_length_s")) sc.sumo_step_s = rd.number(*v, Range{0.001, 1.0});
+  }
+  if (auto x = m.get("expect")) sc.expectations = readExpectations(rd, *x);
+  return sc;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(fs::path(path), ec);
+  if (ec) abs = fs::path(path);
+  abs = abs.lexically_normal();
+  if (!fs::exists(abs, ec)) {
+    throw ScenarioError(path, 0, 0, "(file)", "file not found: " + abs.string());
+  }
+  if (!fs::is_regular_file(abs, ec)) {
+    throw ScenarioError(path, 0, 0, "(file)", "not a regular file: " + abs.string());
+  }
+  std::ifstream in(abs, std::ios::binary);
+  if (!in.is_open()) throw ScenarioError(path, 0, 0, "(file)", "cannot read " + abs.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+
+  const Reporter rep(path);
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text.str());
+  } catch (const YAML::Exception& e) {
+    rep.fail(e.mark, "(syntax)", e.msg);
+  }
+  if (docs.empty()) {
+    rep.fail(YAML::Mark::null_mark(), "(root)",
+             "empty scenario; expected a map with keys: " + join(kTopKeys));
+  }
+  if (docs.size() > 1) rep.failAt(docs[1], "(root)", "expected a single YAML document");
+  try {
+    return readScenario(rep, docs[0], abs);
+  } catch (const YAML::Exception& e) {
+    // Not expected: every read above checks the node type first. Kept so that no input can
+    // escape as anything but a ScenarioError.
+    rep.fail(e.mark, "(yaml)", e.msg);
+  }
+}
+
+}  // namespace ades::sim

@@ -1,6 +1,7 @@
 #pragma once
 /// Scenario files (YAML): what to drive, where, seen through which camera, under which light.
 /// The format is documented in README.md ("Scenario format").
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,15 @@ struct EgoSpec {
   int depart_lane = 0;             ///< lane index on the first edge, 0 = rightmost
 };
 
+/// A regression threshold on one metrics.json value (dotted path), checked after a run.
+struct Expectation {
+  std::string metric;        ///< dotted path into metrics.json, e.g. "lanes.mht.recall"
+  double min = -HUGE_VAL;    ///< the value must be >= min
+  double max = HUGE_VAL;     ///< the value must be <= max
+  int line = 0;              ///< 1-based position of the key in the scenario file
+  int column = 0;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;  ///< absolute path of the YAML file
@@ -42,6 +52,7 @@ struct Scenario {
   CameraParams camera;
   Lighting lighting;
   MarkingStyle markings;
+  std::vector<Expectation> expectations;  ///< from the optional `expect` map, in file order
 };
 
 /// A rejected scenario: message() reads "file:line:column: field: what was expected".

@@ -1,0 +1,104 @@
+// The ades command line as a user meets it: exit codes, error text, outputs.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result runCli(const std::string& args) {
+  const std::string cmd = std::string(ADES_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(ADES_BINARY_DIR) / "test_cli" / name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(Cli, HelpExplainsTheCommands) {
+  const Result r = runCli("run --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("--video"), std::string::npos);
+  EXPECT_NE(r.output.find("metrics.json"), std::string::npos);
+}
+
+TEST(Cli, MalformedScenarioExits2WithFileLineAndWritesNothing) {
+  const fs::path out = freshDir("bad");
+  const std::string bad = std::string(ADES_TEST_DATA_DIR) + "/bad_speed.yaml";
+  const Result r = runCli("run " + bad + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(bad + ":10:21: ego.depart_speed_mps: expected a number"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, UnknownMetricInExpectExits2) {
+  const fs::path out = freshDir("bad_metric");
+  const std::string bad = std::string(ADES_TEST_DATA_DIR) + "/bad_metric.yaml";
+  const Result r = runCli("run " + bad + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(bad + ":11:3: expect.lanes.mht.recal: unknown metric"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, MissingScenarioFileIsAUsageError) {
+  const Result r = runCli("run /nonexistent/scenario.yaml");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, ShortRunWritesCompleteOutputs) {
+  const fs::path out = freshDir("short");
+  const Result r = runCli(std::string("run ") + ADES_SCENARIO_DIR +
+                          "/straight_day.yaml --frames 40 --video -q --out " + out.string());
+  // 40 frames may or may not meet the full run's thresholds; either way the outputs are whole.
+  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.output;
+  EXPECT_NE(r.output.find("mht"), std::string::npos);
+  ASSERT_TRUE(fs::exists(out / "metrics.json"));
+  std::ifstream f(out / "metrics.json");
+  const auto m = nlohmann::json::parse(f);
+  EXPECT_EQ(m["scenario"], "straight_day");
+  EXPECT_EQ(m["frames"], 40);
+  for (const char* k : {"tp", "fn", "fp", "recall", "precision", "f1"}) {
+    EXPECT_TRUE(m["lanes"]["mht"].contains(k)) << k;
+    EXPECT_TRUE(m["lanes"]["classical"].contains(k)) << k;
+  }
+  for (const char* k : {"sim", "render", "ground_truth", "lanes_mht", "lanes_classical", "total"})
+    EXPECT_TRUE(m["timing_ms"][k].contains("median")) << k;
+  std::ifstream csv(out / "frames.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 41);  // header + one row per frame
+  EXPECT_GT(fs::file_size(out / "video.mp4"), 1000u);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find("partial"), std::string::npos) << e.path();
+}
+
+}  // namespace

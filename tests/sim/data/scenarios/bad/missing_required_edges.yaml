@@ -1,0 +1,7 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+ego:
+  route: [E0]

@@ -1,0 +1,7 @@
+name: bad
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]

@@ -1,0 +1,8 @@
+name: bad
+seed: 1
+duration_s: .nan
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]

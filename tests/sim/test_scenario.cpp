@@ -1,0 +1,621 @@
+// Scenario files: the default scenario, every validation error at its exact position, the
+// lighting and marking presets, and overrides on top of them.
+#include "ades/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ades::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = ADES_TEST_DATA_DIR "/scenarios";
+const std::string kScenarios = ADES_SCENARIO_DIR;
+
+std::string good(const std::string& name) {
+  return kData + "/good/" + name + ".yaml";
+}
+std::string bad(const std::string& name) {
+  return kData + "/bad/" + name + ".yaml";
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// Writes text to a fresh file under the test temp dir and returns its path.
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(testing::TempDir()) / "ades_test_scenario";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+/// Loads a file that must be rejected and returns the error.
+ScenarioError loadError(const std::string& path) {
+  try {
+    loadScenario(path);
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << path << " was accepted";
+  return ScenarioError(path, -1, -1, "", "");
+}
+
+bool sameRgb(const Rgb& a, const Rgb& b) {
+  return a == b;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The default scenario
+
+TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
+  const std::string path = kScenarios + "/straight_day.yaml";
+  const Scenario sc = loadScenario(path);
+  EXPECT_EQ(sc.name, "straight_day");
+  EXPECT_EQ(sc.source_file, fs::path(path).lexically_normal().string());
+  EXPECT_EQ(sc.seed, 42u);
+  EXPECT_DOUBLE_EQ(sc.duration_s, 30.0);
+  EXPECT_DOUBLE_EQ(sc.sumo_step_s, 0.001);
+
+  ASSERT_EQ(sc.network.kind, NetworkSpec::Kind::kPlainXml);
+  EXPECT_EQ(sc.network.node_file, kScenarios + "/networks/straight_2lane.nod.xml");
+  EXPECT_EQ(sc.network.edge_file, kScenarios + "/networks/straight_2lane.edg.xml");
+  EXPECT_TRUE(fs::path(sc.network.node_file).is_absolute());
+  EXPECT_TRUE(fs::is_regular_file(sc.network.node_file));
+  EXPECT_TRUE(fs::is_regular_file(sc.network.edge_file));
+  EXPECT_TRUE(sc.network.net_file.empty());
+
+  EXPECT_EQ(sc.ego.route, std::vector<std::string>{"E0"});
+  EXPECT_DOUBLE_EQ(sc.ego.depart_speed_mps, 13.89);
+  EXPECT_DOUBLE_EQ(sc.ego.max_speed_mps, 13.89);
+  EXPECT_DOUBLE_EQ(sc.ego.depart_pos_m, 20.0);
+  EXPECT_EQ(sc.ego.depart_lane, 0);
+
+  const CameraParams def;
+  EXPECT_EQ(sc.camera.width, 512);
+  EXPECT_EQ(sc.camera.height, 288);
+  EXPECT_DOUBLE_EQ(sc.camera.hfov_deg, def.hfov_deg);
+  EXPECT_DOUBLE_EQ(sc.camera.mount_height_m, def.mount_height_m);
+  EXPECT_DOUBLE_EQ(sc.camera.pitch_deg, def.pitch_deg);
+
+  EXPECT_EQ(sc.lighting.preset, "day");
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_elevation_deg, lightingPreset("day").sun_elevation_deg);
+  EXPECT_EQ(sc.markings.preset, "standard");
+  EXPECT_FALSE(sc.markings.centre_dashed);
+}
+
+TEST(DefaultScenario, CarriesItsRegressionThresholds) {
+  const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
+  ASSERT_EQ(sc.expectations.size(), 2u);
+  EXPECT_EQ(sc.expectations[0].metric, "lanes.mht.recall");
+  EXPECT_DOUBLE_EQ(sc.expectations[0].min, 0.95);
+  EXPECT_TRUE(std::isinf(sc.expectations[0].max));
+  EXPECT_EQ(sc.expectations[1].metric, "lanes.mht.precision");
+  EXPECT_GT(sc.expectations[1].line, sc.expectations[0].line);
+}
+
+TEST(DefaultScenario, NetworkFilesDescribeTheStraightTwoWayRoad) {
+  const std::string nodes = readText(kScenarios + "/networks/straight_2lane.nod.xml");
+  const std::string edges = readText(kScenarios + "/networks/straight_2lane.edg.xml");
+  EXPECT_NE(nodes.find(R"(id="n0" x="0.00" y="0.00")"), std::string::npos);
+  EXPECT_NE(nodes.find(R"(id="n1" x="2000.00" y="0.00")"), std::string::npos);
+  EXPECT_NE(edges.find(R"(id="E0" from="n0" to="n1")"), std::string::npos);
+  EXPECT_NE(edges.find(R"(id="-E0" from="n1" to="n0")"), std::string::npos);
+  // Both directions: one 3.5 m lane at 13.89 m/s.
+  std::size_t count = 0;
+  for (std::size_t at = 0;
+       (at = edges.find(R"(numLanes="1" speed="13.89" width="3.5")", at)) != std::string::npos;
+       ++at) {
+    ++count;
+  }
+  EXPECT_EQ(count, 2u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Good files: every key, the other network forms, defaults and overrides
+
+TEST(LoadScenario, EveryKeyGiven) {
+  const Scenario sc = loadScenario(good("full_net"));
+  EXPECT_EQ(sc.name, "full-net_1");
+  EXPECT_EQ(sc.seed, 4294967295u);
+  EXPECT_DOUBLE_EQ(sc.duration_s, 12.5);
+  EXPECT_DOUBLE_EQ(sc.sumo_step_s, 0.05);
+
+  ASSERT_EQ(sc.network.kind, NetworkSpec::Kind::kNetFile);
+  EXPECT_EQ(sc.network.net_file, kData + "/networks/tiny.net.xml");
+  EXPECT_TRUE(sc.network.node_file.empty());
+
+  EXPECT_EQ(sc.ego.route, (std::vector<std::string>{"E0", "-E0"}));
+  EXPECT_DOUBLE_EQ(sc.ego.depart_speed_mps, 5.0);
+  EXPECT_DOUBLE_EQ(sc.ego.max_speed_mps, 20.5);
+  EXPECT_DOUBLE_EQ(sc.ego.depart_pos_m, 7.25);
+  EXPECT_EQ(sc.ego.depart_lane, 1);
+
+  EXPECT_EQ(sc.camera.width, 512);
+  EXPECT_EQ(sc.camera.height, 288);
+  EXPECT_DOUBLE_EQ(sc.camera.hfov_deg, 75.0);
+  EXPECT_DOUBLE_EQ(sc.camera.mount_height_m, 1.6);
+  EXPECT_DOUBLE_EQ(sc.camera.pitch_deg, -2.5);
+  EXPECT_DOUBLE_EQ(sc.camera.forward_offset_m, -2.0);
+  EXPECT_DOUBLE_EQ(sc.camera.lateral_offset_m, 0.4);
+
+  // dusk, with three fields overridden; the rest stay dusk's.
+  const Lighting dusk = lightingPreset("dusk");
+  EXPECT_EQ(sc.lighting.preset, "dusk");
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_azimuth_deg, 300.0);
+  EXPECT_DOUBLE_EQ(sc.lighting.fog_density, 0.02);
+  EXPECT_DOUBLE_EQ(sc.lighting.rain, 0.5);
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_elevation_deg, dusk.sun_elevation_deg);
+  EXPECT_DOUBLE_EQ(sc.lighting.exposure, dusk.exposure);
+  EXPECT_TRUE(sameRgb(sc.lighting.sun_colour, dusk.sun_colour));
+
+  const MarkingStyle yellow = markingPreset("yellow_centre");
+  EXPECT_EQ(sc.markings.preset, "yellow_centre");
+  EXPECT_DOUBLE_EQ(sc.markings.line_width_m, 0.2);
+  EXPECT_DOUBLE_EQ(sc.markings.dash_length_m, 4.0);
+  EXPECT_DOUBLE_EQ(sc.markings.gap_length_m, 8.0);
+  EXPECT_TRUE(sc.markings.centre_dashed);
+  EXPECT_TRUE(sameRgb(sc.markings.centre_colour, yellow.centre_colour));
+}
+
+TEST(LoadScenario, NetgenerateKeepsOptionsInFileOrder) {
+  const Scenario sc = loadScenario(good("netgenerate"));
+  EXPECT_EQ(sc.seed, 0u);
+  EXPECT_DOUBLE_EQ(sc.duration_s, 3600.0);
+  ASSERT_EQ(sc.network.kind, NetworkSpec::Kind::kNetgenerate);
+  EXPECT_EQ(sc.network.netgenerate_type, "grid");
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"grid.number", "3"},
+      {"grid.length", "200"},
+      {"default-junction-type", "traffic_light"},
+      {"no-turnarounds", "true"}};
+  EXPECT_EQ(sc.network.netgenerate_options, expected);
+  EXPECT_EQ(sc.ego.route, (std::vector<std::string>{"A0B0", "B0C0"}));
+  EXPECT_EQ(sc.lighting.preset, "overcast");
+  EXPECT_DOUBLE_EQ(sc.lighting.ambient, lightingPreset("overcast").ambient);
+  EXPECT_EQ(sc.markings.preset, "dashed_centre");
+  EXPECT_TRUE(sc.markings.centre_dashed);
+}
+
+TEST(LoadScenario, OptionalKeysTakeTheirDefaults) {
+  const Scenario sc = loadScenario(good("minimal"));
+  ASSERT_EQ(sc.network.kind, NetworkSpec::Kind::kPlainXml);
+  EXPECT_EQ(sc.network.node_file, kData + "/networks/tiny.nod.xml");
+  const EgoSpec ego;
+  EXPECT_DOUBLE_EQ(sc.ego.depart_speed_mps, ego.depart_speed_mps);
+  EXPECT_DOUBLE_EQ(sc.ego.max_speed_mps, 13.89);
+  EXPECT_DOUBLE_EQ(sc.ego.depart_pos_m, 0.0);
+  EXPECT_EQ(sc.ego.depart_lane, 0);
+  const CameraParams cam;
+  EXPECT_DOUBLE_EQ(sc.camera.hfov_deg, cam.hfov_deg);
+  EXPECT_DOUBLE_EQ(sc.camera.mount_height_m, cam.mount_height_m);
+  EXPECT_DOUBLE_EQ(sc.camera.pitch_deg, cam.pitch_deg);
+  EXPECT_DOUBLE_EQ(sc.camera.forward_offset_m, cam.forward_offset_m);
+  EXPECT_DOUBLE_EQ(sc.camera.lateral_offset_m, cam.lateral_offset_m);
+  EXPECT_EQ(sc.lighting.preset, "day");
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_intensity, lightingPreset("day").sun_intensity);
+  EXPECT_EQ(sc.markings.preset, "standard");
+  EXPECT_DOUBLE_EQ(sc.sumo_step_s, 0.001);
+}
+
+TEST(LoadScenario, MapWithoutPresetOverridesDayAndStandard) {
+  const Scenario sc = loadScenario(good("lighting_override"));
+  const Lighting day = lightingPreset("day");
+  EXPECT_EQ(sc.lighting.preset, "day");
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_elevation_deg, -5.0);
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_intensity, 0.0);
+  EXPECT_DOUBLE_EQ(sc.lighting.ambient, 10.0);
+  EXPECT_DOUBLE_EQ(sc.lighting.exposure, 2.5);
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_azimuth_deg, day.sun_azimuth_deg);
+  EXPECT_TRUE(sameRgb(sc.lighting.sky_zenith, day.sky_zenith));
+  const MarkingStyle standard = markingPreset("standard");
+  EXPECT_EQ(sc.markings.preset, "standard");
+  EXPECT_DOUBLE_EQ(sc.markings.line_width_m, 0.5);
+  EXPECT_DOUBLE_EQ(sc.markings.dash_length_m, standard.dash_length_m);
+}
+
+TEST(LoadScenario, SourceFileAndPathsAreAbsoluteAndNormalised) {
+  const Scenario sc = loadScenario(kData + "/bad/../good/minimal.yaml");
+  EXPECT_EQ(sc.source_file, good("minimal"));
+  EXPECT_EQ(sc.network.edge_file, kData + "/networks/tiny.edg.xml");
+}
+
+TEST(LoadScenario, AbsoluteNetworkPathIsKept) {
+  const std::string net = kData + "/networks/tiny.net.xml";
+  const std::string path = writeTemp("absolute.yaml",
+                                     "name: abs\nseed: 1\nduration_s: 5\n"
+                                     "network: {net: " +
+                                         net + "}\nego: {route: [E0]}\n");
+  const Scenario sc = loadScenario(path);
+  EXPECT_EQ(sc.network.net_file, net);
+}
+
+TEST(LoadScenario, BoundariesOfClosedRangesAreAccepted) {
+  const std::string path = writeTemp(
+      "bounds.yaml",
+      "name: b\nseed: 0\nduration_s: 3600\nnetwork: {net: " + kData +
+          "/networks/tiny.net.xml}\n"
+          "ego: {route: [E0], depart_speed_mps: 70, max_speed_mps: 70, depart_pos_m: 0}\n"
+          "camera: {hfov_deg: 20, mount_height_m: 5, pitch_deg: -30, forward_offset_m: -10,"
+          " lateral_offset_m: 3}\n"
+          "lighting: {sun_elevation_deg: 90, sun_azimuth_deg: 0, fog_density: 1, rain: 1}\n"
+          "sumo: {step_length_s: 1}\n");
+  const Scenario sc = loadScenario(path);
+  EXPECT_DOUBLE_EQ(sc.ego.depart_speed_mps, 70.0);
+  EXPECT_DOUBLE_EQ(sc.camera.hfov_deg, 20.0);
+  EXPECT_DOUBLE_EQ(sc.lighting.sun_elevation_deg, 90.0);
+  EXPECT_DOUBLE_EQ(sc.sumo_step_s, 1.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+TEST(ScenarioErrorTest, WhatReadsFileLineColumnFieldMessage) {
+  const ScenarioError e("a/b.yaml", 3, 14, "ego.route", "expected a list of edge ids");
+  EXPECT_STREQ(e.what(), "a/b.yaml:3:14: ego.route: expected a list of edge ids");
+  EXPECT_EQ(e.file(), "a/b.yaml");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.column(), 14);
+  EXPECT_EQ(e.field(), "ego.route");
+}
+
+TEST(ScenarioErrorTest, FullMessageOfAnUnknownKey) {
+  const std::string path = bad("unknown_key_top");
+  const ScenarioError e = loadError(path);
+  EXPECT_EQ(std::string(e.what()),
+            path +
+                ":4:1: colour: unknown key 'colour'; expected one of: name, seed, duration_s, "
+                "network, ego, camera, lighting, markings, sumo, expect");
+  EXPECT_EQ(e.file(), path);
+}
+
+TEST(ScenarioErrorTest, MissingScenarioFileIsAtLineZero) {
+  const std::string path = kData + "/bad/does_not_exist.yaml";
+  const ScenarioError e = loadError(path);
+  EXPECT_EQ(e.line(), 0);
+  EXPECT_EQ(e.column(), 0);
+  EXPECT_EQ(e.field(), "(file)");
+  EXPECT_EQ(std::string(e.what()), path + ":0:0: (file): file not found: " + path);
+}
+
+TEST(ScenarioErrorTest, DirectoryAsScenarioIsAtLineZero) {
+  const ScenarioError e = loadError(kData + "/bad");
+  EXPECT_EQ(e.line(), 0);
+  EXPECT_EQ(e.column(), 0);
+  EXPECT_EQ(e.field(), "(file)");
+  EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos);
+}
+
+/// One bad file and where its error must be reported.
+struct BadCase {
+  std::string file;  ///< stem under tests/sim/data/scenarios/bad/
+  int line;          ///< 1-based
+  int column;        ///< 1-based
+  std::string field;
+  std::string message;  ///< must occur in what(); "@DATA@" stands for the data folder
+};
+
+std::ostream& operator<<(std::ostream& os, const BadCase& c) {
+  return os << c.file;
+}
+
+class BadScenario : public testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenario, IsRejectedAtTheOffendingNode) {
+  const BadCase& c = GetParam();
+  const std::string path = bad(c.file);
+  ASSERT_TRUE(fs::is_regular_file(path)) << path;
+  const ScenarioError e = loadError(path);
+  std::string message = c.message;
+  if (const auto at = message.find("@DATA@"); at != std::string::npos) {
+    message.replace(at, 6, kData);
+  }
+  EXPECT_EQ(e.file(), path);
+  EXPECT_EQ(e.line(), c.line) << e.what();
+  EXPECT_EQ(e.column(), c.column) << e.what();
+  EXPECT_EQ(e.field(), c.field) << e.what();
+  const std::string what = e.what();
+  EXPECT_NE(what.find(message), std::string::npos) << what << "\n  lacks: " << message;
+  const std::string prefix =
+      path + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": " + c.field + ": ";
+  EXPECT_EQ(what.rfind(prefix, 0), 0u) << what;
+}
+
+const std::vector<BadCase> kBadCases = {
+    // Unknown keys: reported at the key.
+    {"unknown_key_top", 4, 1, "colour", "unknown key 'colour'; expected one of: name, seed"},
+    {"unknown_key_nested", 9, 3, "ego.depart_speed",
+     "unknown key 'depart_speed'; expected one of: route, depart_speed_mps, max_speed_mps, "
+     "depart_pos_m, depart_lane"},
+    {"unknown_key_lighting", 11, 3, "lighting.sun_colour",
+     "unknown key 'sun_colour'; expected one of: preset, sun_elevation_deg"},
+    {"duplicate_key", 4, 1, "seed", "duplicate key 'seed' (first given at line 2)"},
+    {"netgenerate_bad_option", 7, 31, "network.netgenerate.options.Grid_Length",
+     "expected an option name matching [a-z0-9.-]+"},
+    // Wrong types: reported at the value.
+    {"wrong_type_number", 3, 13, "duration_s", "expected a number in (0, 3600]"},
+    {"wrong_type_quoted_number", 3, 13, "duration_s", "expected a number"},
+    {"wrong_type_integer", 2, 7, "seed", "expected an integer in [0, 4294967295]"},
+    {"wrong_type_route", 8, 10, "ego.route", "expected a list of edge ids"},
+    {"wrong_type_route_item", 8, 15, "ego.route[1]", "expected an edge id"},
+    {"wrong_type_bool", 9, 27, "markings.centre_dashed", "expected a boolean"},
+    {"wrong_type_scalar_for_map", 7, 6, "ego", "expected a map with keys: route, "},
+    // An empty value has no position of its own: reported at its key.
+    {"wrong_type_empty_value", 7, 1, "ego", "expected a map with keys: route, "},
+    {"bad_name", 1, 7, "name", "expected a name of letters, digits, '_' and '-'"},
+    // Missing required keys: reported at the parent map.
+    {"missing_required_top", 1, 1, "seed", "missing required key 'seed'"},
+    {"missing_required_nested", 8, 3, "ego.route", "missing required key 'route'"},
+    {"missing_required_edges", 5, 3, "network.edges", "missing required key 'edges'"},
+    // Out of range.
+    {"out_of_range_hfov", 10, 13, "camera.hfov_deg", "expected a number in [20, 120]"},
+    {"out_of_range_depart_speed", 9, 21, "ego.depart_speed_mps",
+     "expected a number <= max_speed_mps (15)"},
+    {"out_of_range_seed", 2, 7, "seed", "expected an integer in [0, 4294967295]"},
+    {"out_of_range_nan", 3, 13, "duration_s", "expected a number in (0, 3600]"},
+    {"out_of_range_step", 10, 18, "sumo.step_length_s", "expected a number in [0.001, 1]"},
+    {"wrong_resolution", 10, 15, "camera.resolution", "expected [512, 288]"},
+    // Files and presets.
+    {"missing_file", 5, 10, "network.nodes", "file not found: @DATA@/networks/nope.nod.xml"},
+    {"bad_preset_lighting", 9, 11, "lighting",
+     "unknown lighting preset 'midnight'; expected one of: day, overcast, dusk"},
+    {"bad_preset_markings", 10, 11, "markings.preset",
+     "unknown markings preset 'zebra'; expected one of: standard, yellow_centre, dashed_centre"},
+    {"netgenerate_bad_type", 5, 23, "network.netgenerate.type",
+     "unknown netgenerate type 'hexagon'; expected one of: grid, spider, rand"},
+    // Network forms.
+    {"two_network_forms", 7, 3, "network.net",
+     "only one network form is allowed, but 'nodes' is given too"},
+    {"no_network_form", 4, 10, "network",
+     "expected exactly one of: nodes + edges, net, netgenerate"},
+    // Documents.
+    {"syntax_error", 7, 11, "(syntax)", "illegal map value"},
+    {"empty", 1, 1, "(root)", "empty scenario; expected a map with keys: name, seed"},
+    {"comments_only", 1, 1, "(root)", "empty scenario"},
+    {"top_level_list", 1, 1, "(root)", "expected a map with keys: name, seed"},
+    {"two_documents", 10, 1, "(root)", "expected a single YAML document"},
+    // Expectations.
+    {"expect_unknown_key", 10, 22, "expect.lanes.mht.recall.minimum",
+     "unknown key 'minimum'; expected one of: min, max"},
+    {"expect_bad_path", 10, 3, "expect.lanes..recall", "expected a metrics.json path"},
+    {"expect_min_above_max", 10, 21, "expect.lanes.mht.recall", "expected min <= max"},
+    {"expect_wrong_type", 10, 27, "expect.lanes.mht.recall.min", "expected a number"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(kBadCases),
+                         [](const testing::TestParamInfo<BadCase>& info) {
+                           return info.param.file;
+                         });
+
+TEST(BadScenarioFiles, EveryFileHasACase) {
+  std::vector<std::string> stems;
+  for (const auto& entry : fs::directory_iterator(kData + "/bad")) {
+    if (entry.path().extension() == ".yaml") stems.push_back(entry.path().stem().string());
+  }
+  std::sort(stems.begin(), stems.end());
+  std::vector<std::string> cases;
+  for (const BadCase& c : kBadCases) cases.push_back(c.file);
+  std::sort(cases.begin(), cases.end());
+  EXPECT_EQ(stems, cases);
+}
+
+TEST(LoadScenario, EmptyRouteIsRejected) {
+  const std::string path =
+      writeTemp("empty_route.yaml", "name: r\nseed: 1\nduration_s: 5\nnetwork: {net: " + kData +
+                                        "/networks/tiny.net.xml}\nego: {route: []}\n");
+  const ScenarioError e = loadError(path);
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_EQ(e.column(), 14);
+  EXPECT_EQ(e.field(), "ego.route");
+  EXPECT_NE(std::string(e.what()).find("expected a non-empty list of edge ids"), std::string::npos);
+}
+
+// Any value in place of any value of a good file, and assorted malformed documents, must give a
+// ScenarioError or a scenario, never another exception or a crash.
+TEST(LoadScenario, NeverThrowsAnythingButScenarioError) {
+  const std::vector<std::string> values = {"",
+                                           "~",
+                                           "[]",
+                                           "{}",
+                                           "[[[]]]",
+                                           "{a: {b: {c: d}}}",
+                                           "\"\"",
+                                           "\"x y\"",
+                                           "-1",
+                                           "0",
+                                           "1e308",
+                                           "-.inf",
+                                           ".nan",
+                                           "true",
+                                           "0x10",
+                                           "[1, 2]",
+                                           "[512, 288, 1]",
+                                           "*nope",
+                                           "&a [*a]",
+                                           "!!binary aGk=",
+                                           "{? [a]: b}",
+                                           "[E0, ~]",
+                                           "99999999999999999999999"};
+  const std::string base = readText(good("full_net"));
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(base);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  int variants = 0;
+  int rejected = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::size_t colon = lines[i].find(": ");
+    if (colon == std::string::npos || lines[i][0] == '#') continue;
+    for (const std::string& v : values) {
+      std::string text;
+      for (std::size_t j = 0; j < lines.size(); ++j) {
+        text += (j == i ? lines[j].substr(0, colon + 2) + v : lines[j]) + "\n";
+      }
+      // The variant lives in the temp dir: make its network path absolute.
+      const std::string rel = "../networks/";
+      if (const auto at = text.find(rel); at != std::string::npos) {
+        text.replace(at, rel.size(), kData + "/networks/");
+      }
+      const std::string path = writeTemp("variant.yaml", text);
+      ++variants;
+      try {
+        loadScenario(path);
+      } catch (const ScenarioError& e) {
+        ++rejected;
+        EXPECT_GE(e.line(), 1) << e.what();
+        EXPECT_GE(e.column(), 1) << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "line " << i + 1 << " = '" << v << "': " << typeid(e).name() << ": "
+                      << e.what();
+      }
+    }
+  }
+  EXPECT_GT(variants, 400);
+  EXPECT_GT(rejected, variants / 2);  // most substitutions are invalid
+
+  const std::vector<std::string> documents = {"[",
+                                              "{",
+                                              "]",
+                                              "a",
+                                              ":",
+                                              "- - -",
+                                              "name: [",
+                                              "\t- x",
+                                              "? [a]\n: b",
+                                              "%YAML 9.9\n---\na: 1",
+                                              "&a a: *a",
+                                              "name: x\n  seed: 1",
+                                              std::string("na\0me: x", 8),
+                                              "\xff\xfe\x00",
+                                              "---\n...\n---\n"};
+  for (const std::string& d : documents) {
+    const std::string path = writeTemp("document.yaml", d);
+    try {
+      loadScenario(path);
+      ADD_FAILURE() << "accepted: " << d;
+    } catch (const ScenarioError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "'" << d << "': " << e.what();
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Presets
+
+TEST(LightingPreset, NamesAndPresetField) {
+  EXPECT_EQ(lightingPresetNames(), (std::vector<std::string>{"day", "overcast", "dusk"}));
+  for (const std::string& n : lightingPresetNames()) EXPECT_EQ(lightingPreset(n).preset, n);
+}
+
+TEST(LightingPreset, DayIsTheHeaderDefault) {
+  const Lighting day = lightingPreset("day");
+  const Lighting def;
+  EXPECT_DOUBLE_EQ(day.sun_elevation_deg, def.sun_elevation_deg);
+  EXPECT_DOUBLE_EQ(day.sun_intensity, def.sun_intensity);
+  EXPECT_DOUBLE_EQ(day.ambient, def.ambient);
+  EXPECT_DOUBLE_EQ(day.exposure, def.exposure);
+  EXPECT_GE(day.sun_elevation_deg, 40.0);  // sun high
+  EXPECT_TRUE(sameRgb(day.sky_zenith, def.sky_zenith));
+}
+
+float saturation(const Rgb& c) {
+  return *std::max_element(c.begin(), c.end()) - *std::min_element(c.begin(), c.end());
+}
+
+TEST(LightingPreset, OvercastIsDiffuseAndGrey) {
+  const Lighting day = lightingPreset("day");
+  const Lighting oc = lightingPreset("overcast");
+  EXPECT_LT(oc.sun_intensity, 0.5 * day.sun_intensity);
+  EXPECT_GT(oc.ambient, day.ambient);
+  EXPECT_LT(saturation(oc.sky_zenith), 0.5f * saturation(day.sky_zenith));
+  EXPECT_LT(saturation(oc.sky_horizon), saturation(day.sky_horizon));
+}
+
+TEST(LightingPreset, DuskIsLowWarmAndDim) {
+  const Lighting day = lightingPreset("day");
+  const Lighting dusk = lightingPreset("dusk");
+  EXPECT_NEAR(dusk.sun_elevation_deg, 8.0, 2.0);
+  EXPECT_GT(dusk.sun_colour[0], dusk.sun_colour[2] + 0.4f);  // warm: red well above blue
+  EXPECT_LT(dusk.exposure, day.exposure);
+  EXPECT_LT(dusk.ambient, day.ambient);
+  EXPECT_LT(dusk.sun_intensity, day.sun_intensity);
+}
+
+TEST(LightingPreset, UnknownNameListsTheValidOnes) {
+  try {
+    lightingPreset("night");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'night'"), std::string::npos) << what;
+    for (const std::string& n : lightingPresetNames()) {
+      EXPECT_NE(what.find(n), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(MarkingPreset, NamesAndPresetField) {
+  EXPECT_EQ(markingPresetNames(),
+            (std::vector<std::string>{"standard", "yellow_centre", "dashed_centre"}));
+  for (const std::string& n : markingPresetNames()) EXPECT_EQ(markingPreset(n).preset, n);
+}
+
+TEST(MarkingPreset, StandardIsTheHeaderDefault) {
+  const MarkingStyle s = markingPreset("standard");
+  const MarkingStyle def;
+  EXPECT_DOUBLE_EQ(s.line_width_m, def.line_width_m);
+  EXPECT_DOUBLE_EQ(s.dash_length_m, def.dash_length_m);
+  EXPECT_DOUBLE_EQ(s.gap_length_m, def.gap_length_m);
+  EXPECT_TRUE(sameRgb(s.colour, def.colour));
+  EXPECT_TRUE(sameRgb(s.centre_colour, def.centre_colour));
+  EXPECT_FALSE(s.centre_dashed);
+}
+
+TEST(MarkingPreset, YellowCentreChangesOnlyTheCentreColour) {
+  const MarkingStyle s = markingPreset("yellow_centre");
+  const MarkingStyle def;
+  EXPECT_NEAR(s.centre_colour[0], 0.85f, 1e-6f);
+  EXPECT_NEAR(s.centre_colour[1], 0.65f, 1e-6f);
+  EXPECT_NEAR(s.centre_colour[2], 0.10f, 1e-6f);
+  EXPECT_TRUE(sameRgb(s.colour, def.colour));
+  EXPECT_FALSE(s.centre_dashed);
+}
+
+TEST(MarkingPreset, DashedCentreDashesOnlyTheCentre) {
+  const MarkingStyle s = markingPreset("dashed_centre");
+  const MarkingStyle def;
+  EXPECT_TRUE(s.centre_dashed);
+  EXPECT_TRUE(sameRgb(s.centre_colour, def.centre_colour));
+  EXPECT_DOUBLE_EQ(s.dash_length_m, def.dash_length_m);
+}
+
+TEST(MarkingPreset, UnknownNameListsTheValidOnes) {
+  try {
+    markingPreset("zebra");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'zebra'"), std::string::npos) << what;
+    for (const std::string& n : markingPresetNames()) {
+      EXPECT_NE(what.find(n), std::string::npos) << what;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ades::sim
