@@ -1,6 +1,7 @@
 add_library(ades_pipeline
   src/polar_line.cpp
   src/lane_detection.cpp
+  src/hough_accumulator.cpp
 )
 add_library(ades::pipeline ALIAS ades_pipeline)
 target_include_directories(ades_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

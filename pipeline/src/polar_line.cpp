@@ -16,13 +16,13 @@ PolarFrame thesisReference(int width, int height) {
 PolarLine normalizeLine(PolarLine line) {
   double t = std::fmod(line.theta_deg, 360.0);
   if (t < 0) t += 360.0;
+  // A tiny negative angle plus 360 rounds to 360, which is theta 0 with r unchanged.
+  if (t >= 360.0) t = 0.0;
   if (t >= 180.0) {
-    t -= 180.0;
+    t -= 180.0;  // exact for t in [180, 360)
     line.r = -line.r;
   }
-  // fmod can return 180 - eps rounding to 180 after the subtraction above.
-  if (t >= 180.0) t = 0.0;
-  line.theta_deg = t;
+  line.theta_deg = t == 0.0 ? 0.0 : t;  // no -0 from fmod(-0.0)
   return line;
 }
 

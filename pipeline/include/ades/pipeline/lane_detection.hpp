@@ -37,6 +37,11 @@ struct MhtParams {
   double group_r_px = 15.0;                    ///< px, grouping by distance, Section 3.1.2 (value ours)
   int max_lanes = 3;                           ///< most intense clusters kept, Section 3.1.2
   double min_cluster_intensity = 60.0;         ///< votes, cluster threshold, Section 3.1.2 (value ours)
+  /// px, half-width of the band of partition pixels a candidate is refitted to (total least
+  /// squares), 0 = the raw Hough peak (ours). On a binary, not edge, image the most voted line
+  /// of a thick stripe is its long diagonal, several degrees off in a 32-42 row partition.
+  double refine_band_px = 6.0;
+  int refine_iterations = 2;  ///< refits per candidate, each around the previous fit (ours)
 };
 
 /// Classical Hough over the whole ROI (Section 3.2.2).
@@ -49,7 +54,7 @@ struct ClassicalHoughParams {
   double merge_theta_deg = 5.0;         ///< deg, merging by theta (value ours)
   double merge_r_px = 15.0;             ///< px, merging by r (value ours)
   int max_lanes = 3;                    ///< lines kept, Section 3.2.2
-  double min_line_votes = 30.0;         ///< votes, weakest Hough line considered (ours)
+  double min_line_votes = 40.0;         ///< votes, weakest Hough line considered (ours)
 };
 
 struct LaneResult {
@@ -60,6 +65,15 @@ struct LaneResult {
   /// (MHT), or the top Hough lines (classical).
   std::vector<PolarLine> candidates;
 };
+
+/// Grouping of Section 3.1.2 (also the classical merge): lines sorted by intensity, each joins
+/// the first cluster whose representative (its most intense line) is within tol_theta_deg and
+/// tol_r_px by polarDelta(), else founds one. A cluster is the intensity-weighted mean of its
+/// lines, each first written on the representative's side of the theta wrap, with the summed
+/// intensity. Returns clusters with intensity >= min_intensity, most intense first, at most
+/// max_lines.
+std::vector<PolarLine> groupLines(std::vector<PolarLine> lines, double tol_theta_deg,
+                                  double tol_r_px, double min_intensity, int max_lines);
 
 /// MHT detection on a BGR frame (CV_8UC3, any size with at least roi_rows rows; the
 /// partitions tile the ROI from the left, the last one in a band may be narrower).
