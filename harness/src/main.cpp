@@ -1,5 +1,6 @@
 // The ades command line. Errors are caught here and turned into messages and exit codes:
-// 0 success, 1 a run failed (SUMO, rendering, output), 2 bad input (scenario file, usage).
+// 0 success, 1 a run failed (SUMO, rendering, output), 2 bad input (scenario file, usage),
+// 3 the run finished but one of the scenario's `expect` thresholds was not met.
 #include <exception>
 #include <iostream>
 #include <string>
@@ -16,12 +17,18 @@ namespace {
 
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitExpectationFailed = 3;
 
 int runCommand(const std::string& scenario_path, ades::harness::RunOptions opt, bool quiet) {
   const ades::sim::Scenario sc = ades::sim::loadScenario(scenario_path);  // validates first
+  ades::harness::validateExpectations(sc);
   opt.progress = !quiet;
   const ades::harness::RunResult r = ades::harness::runScenario(sc, opt);
   ades::harness::printSummary(r, std::cout);
+  const auto checks = ades::harness::checkExpectations(sc, r);
+  ades::harness::printExpectations(checks, std::cout);
+  for (const auto& c : checks)
+    if (!c.passed) return kExitExpectationFailed;
   return 0;
 }
 
@@ -40,7 +47,8 @@ int main(int argc, char** argv) {
       "run",
       "Drive a scenario: per frame step SUMO, render a 512x288 camera frame, compute lane ground "
       "truth, detect lanes (MHT and classical Hough) and score them. Prints a score table and "
-      "writes metrics.json and frames.csv (and video.mp4 with --video) to the output folder.");
+      "writes metrics.json and frames.csv (and video.mp4 with --video) to the output folder. "
+      "Exit codes: 0 ok, 1 run failed, 2 bad scenario or usage, 3 an `expect` threshold failed.");
   run->add_option("scenario", scenario, "Scenario YAML file (see README: Scenario format)")
       ->required()
       ->check(CLI::ExistingFile);

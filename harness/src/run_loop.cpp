@@ -123,6 +123,54 @@ struct Progress {
   }
 };
 
+const char* const kStages[] = {"sim",   "render", "ground_truth", "lanes_mht", "lanes_classical",
+                               "score", "total"};
+
+nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
+  nlohmann::json m;
+  m["scenario"] = sc.name;
+  m["frames"] = res.frames;
+  m["frames_planned"] = res.frames_planned;
+  m["ended_early"] = res.ended_early;
+  m["seed"] = sc.seed;
+  m["lanes"] = {{"mht", laneJson(res.mht)},
+                {"classical", laneJson(res.classical)},
+                {"gt_boundaries", res.gt_boundaries}};
+  nlohmann::json tj = nlohmann::json::object();
+  for (const char* k : kStages) {
+    const auto it = res.timing.find(k);
+    const StageTiming t = it == res.timing.end() ? StageTiming{} : it->second;
+    tj[k] = {{"median", t.median_ms}, {"p95", t.p95_ms}};
+  }
+  m["timing_ms"] = tj;
+  m["loop_fps"] = res.loop_fps;
+  return m;
+}
+
+const nlohmann::json* lookup(const nlohmann::json& j, const std::string& dotted) {
+  const nlohmann::json* cur = &j;
+  size_t start = 0;
+  while (start <= dotted.size()) {
+    const size_t dot = std::min(dotted.find('.', start), dotted.size());
+    const std::string key = dotted.substr(start, dot - start);
+    if (!cur->is_object() || !cur->contains(key)) return nullptr;
+    cur = &(*cur)[key];
+    start = dot + 1;
+  }
+  return cur;
+}
+
+void listNumbers(const nlohmann::json& j, const std::string& prefix,
+                 std::vector<std::string>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string path = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object())
+      listNumbers(*it, path, out);
+    else if (it->is_number() || it->is_null())
+      out.push_back(path);
+  }
+}
+
 }  // namespace
 
 RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
@@ -266,20 +314,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   for (auto& [k, v] : times) res.timing[k] = summarize(v);
   res.loop_fps = loop_ms > 0 ? res.frames / (loop_ms / 1000.0) : 0.0;
 
-  nlohmann::json m;
-  m["scenario"] = sc.name;
-  m["frames"] = res.frames;
-  m["frames_planned"] = res.frames_planned;
-  m["ended_early"] = res.ended_early;
-  m["seed"] = sc.seed;
-  m["lanes"] = {{"mht", laneJson(res.mht)},
-                {"classical", laneJson(res.classical)},
-                {"gt_boundaries", res.gt_boundaries}};
-  nlohmann::json tj;
-  for (const auto& [k, v] : res.timing) tj[k] = {{"median", v.median_ms}, {"p95", v.p95_ms}};
-  m["timing_ms"] = tj;
-  m["loop_fps"] = res.loop_fps;
-  res.metrics_json = m.dump(2) + "\n";
+  res.metrics_json = metricsJson(res, sc).dump(2) + "\n";
 
   if (video.isOpened()) {
     video.release();
@@ -290,6 +325,48 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     writeAtomically(out_dir / "metrics.json", res.metrics_json);
   }
   return res;
+}
+
+void validateExpectations(const sim::Scenario& sc) {
+  const nlohmann::json schema = metricsJson(RunResult{}, sc);
+  for (const auto& x : sc.expectations) {
+    const nlohmann::json* v = lookup(schema, x.metric);
+    if (v && (v->is_number() || v->is_null())) continue;
+    std::vector<std::string> known;
+    listNumbers(schema, "", known);
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw sim::ScenarioError(sc.source_file, x.line, x.column, "expect." + x.metric,
+                             "unknown metric; expected one of: " + list);
+  }
+}
+
+std::vector<ExpectationResult> checkExpectations(const sim::Scenario& sc, const RunResult& r) {
+  const nlohmann::json m = metricsJson(r, sc);
+  std::vector<ExpectationResult> out;
+  for (const auto& x : sc.expectations) {
+    ExpectationResult e;
+    e.expectation = x;
+    const nlohmann::json* v = lookup(m, x.metric);
+    e.value = v && v->is_number() ? v->get<double>() : NAN;
+    e.passed = std::isfinite(e.value) && e.value >= x.min && e.value <= x.max;
+    out.push_back(e);
+  }
+  return out;
+}
+
+void printExpectations(const std::vector<ExpectationResult>& results, std::ostream& os) {
+  if (results.empty()) return;
+  os << "\nexpectations\n";
+  for (const auto& e : results) {
+    std::ostringstream bound;
+    if (std::isfinite(e.expectation.min)) bound << ">= " << e.expectation.min;
+    if (std::isfinite(e.expectation.min) && std::isfinite(e.expectation.max)) bound << " and ";
+    if (std::isfinite(e.expectation.max)) bound << "<= " << e.expectation.max;
+    os << "  " << (e.passed ? "PASS  " : "FAIL  ") << std::left << std::setw(28)
+       << e.expectation.metric << std::right << std::setw(10) << std::fixed << std::setprecision(4)
+       << e.value << std::defaultfloat << "  (" << bound.str() << ")\n";
+  }
 }
 
 void printSummary(const RunResult& r, std::ostream& os) {

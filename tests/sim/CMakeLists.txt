@@ -1,14 +1,8 @@
 # tests for sim/ (ades_add_test calls)
 
-# Scenario loading and the lighting/marking presets. Compiles its two sources directly so it
-# does not wait on the rest of ades_sim (SUMO session, road network).
-ades_add_test(test_scenario
-  SOURCES test_scenario.cpp
-          ${PROJECT_SOURCE_DIR}/sim/src/scenario.cpp
-          ${PROJECT_SOURCE_DIR}/sim/src/environment.cpp
-  LIBS yaml-cpp Eigen3::Eigen)
-target_include_directories(test_scenario PRIVATE
-  ${PROJECT_SOURCE_DIR}/sim/include ${PROJECT_SOURCE_DIR}/pipeline/include)
+# Scenario loading and the lighting/marking presets.
+ades_add_test(test_scenario SOURCES test_scenario.cpp LIBS ades::sim)
+
 
 # Lane-border geometry (offsetPolyline, linkOppositeEdges, deriveBoundaries) on hand-made
 # networks; no SUMO run.
@@ -25,3 +19,5 @@ ades_add_test(test_network_builder
 ades_add_test(test_sumo_session
   SOURCES test_sumo_session.cpp
   LIBS ades::sim)
+
+ades_add_test(test_camera SOURCES test_camera.cpp LIBS ades::sim)

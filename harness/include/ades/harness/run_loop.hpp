@@ -43,6 +43,21 @@ struct RunResult {
 /// std::runtime_error (output files); never leaves a partial metrics.json or frames.csv.
 RunResult runScenario(const sim::Scenario& scenario, const RunOptions& options = {});
 
+/// Checks before a run that every `expect` path of the scenario names a metrics.json number.
+/// Throws sim::ScenarioError at the offending key.
+void validateExpectations(const sim::Scenario& scenario);
+
+struct ExpectationResult {
+  sim::Expectation expectation;
+  double value = 0.0;  ///< the metric's value (NaN when undefined, which fails)
+  bool passed = false;
+};
+
+/// Evaluates the scenario's expectations on a finished run's metrics.
+std::vector<ExpectationResult> checkExpectations(const sim::Scenario& scenario,
+                                                 const RunResult& result);
+void printExpectations(const std::vector<ExpectationResult>& results, std::ostream& os);
+
 /// The human summary table.
 void printSummary(const RunResult& r, std::ostream& os);
 
