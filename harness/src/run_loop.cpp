@@ -100,6 +100,7 @@ struct Progress {
   long total;
   Clock::time_point start = Clock::now(), last = start;
   int last_decile = -1;
+  long last_done = -1;
   void update(const std::string& name, long done, bool final = false) {
     if (!enabled) return;
     const auto now = Clock::now();
@@ -114,7 +115,8 @@ struct Progress {
       if (final) std::fputc('\n', stderr);
     } else {
       const int decile = pct / 10;
-      if (decile == last_decile && !final) return;
+      if (decile == last_decile && (!final || done == last_done)) return;
+      last_done = done;
       last_decile = decile;
       std::fprintf(stderr, "[ades] %s: frame %ld/%ld (%d%%) %.1f fps\n", name.c_str(), done, total,
                    pct, fps);

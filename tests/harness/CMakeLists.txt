@@ -2,4 +2,4 @@ ades_add_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
 add_dependencies(test_cli ades)
 
-ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABELS scenario slow)
+ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABELS scenario)

@@ -19,14 +19,24 @@ class RenderError : public std::runtime_error {
 };
 
 struct RenderParams {
-  int msaa_samples = 4;     ///< multisample anti-aliasing samples per pixel (1 = off)
-  double near_m = 0.3;      ///< m, near clip plane
-  double far_m = 500.0;     ///< m, far clip plane
+  int msaa_samples = 1;  ///< multisample anti-aliasing samples per pixel (1 = off)
+  double near_m = 0.3;   ///< m, near clip plane
+  double far_m = 500.0;  ///< m, far clip plane
+  sim::Rgb asphalt_albedo = {0.085f, 0.085f, 0.09f};  ///< linear 0..1, mean road surface albedo
+  sim::Rgb ground_albedo = {0.07f, 0.10f, 0.04f};     ///< linear 0..1, mean verge (grass) albedo
+  double ground_margin_m = 1000.0;  ///< m, ground extends this far beyond the network's bbox
+  /// px, markings are widened by this much each side and their edges faded by pixel coverage
+  /// (anti-aliasing of the paint without MSAA's cost); 0 = hard edges
+  double marking_aa_px = 1.0;
 };
 
 class Renderer {
  public:
-  /// Creates the offscreen context for frames of camera.width x camera.height.
+  /// Creates the offscreen context for frames of camera.width x camera.height. Throws
+  /// std::invalid_argument for a bad size or parameters, RenderError when the context, the
+  /// framebuffers or the shaders cannot be made (msaa_samples above GL_MAX_SAMPLES included).
+  /// The context is made current on the calling thread by every call; do not share one
+  /// Renderer between threads concurrently.
   explicit Renderer(const sim::CameraParams& camera, const RenderParams& p = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
