@@ -1,5 +1,5 @@
 # The default scenario: 30 s on a straight two-way road (one 3.5 m lane per direction, 2000 m),
-# clear day, standard white markings. Format: scenarios/FORMAT.md.
+# clear day, standard white markings. Format: README.md, "Scenario format".
 name: straight_day
 seed: 42
 duration_s: 30
