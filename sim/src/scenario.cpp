@@ -223,8 +223,7 @@ bool isOptionChar(char c) {
 }
 
 const std::vector<std::string> kTopKeys = {"name",   "seed",     "duration_s", "network", "ego",
-                                           "camera", "lighting", "markings",   "sumo",
-                                           "expect"};
+                                           "camera", "lighting", "markings",   "sumo",    "expect"};
 const std::vector<std::string> kExpectKeys = {"min", "max"};
 const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate"};
 const std::vector<std::string> kNetgenerateKeys = {"type", "options"};

@@ -62,8 +62,7 @@ TEST(Cli, UnknownMetricInExpectExits2) {
   const std::string bad = std::string(ADES_TEST_DATA_DIR) + "/bad_metric.yaml";
   const Result r = runCli("run " + bad + " --out " + out.string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find(bad + ":11:3: expect.lanes.mht.recal: unknown metric"),
-            std::string::npos)
+  EXPECT_NE(r.output.find(bad + ":11:3: expect.lanes.mht.recal: unknown metric"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out));
 }

@@ -7,6 +7,6 @@ namespace ades::pipeline {
 inline constexpr int kFrameWidth = 512;        ///< px, Table 3.1
 inline constexpr int kFrameHeight = 288;       ///< px, Table 3.1
 inline constexpr double kFrameRateHz = 29.97;  ///< frames/s, Table 3.1
-inline constexpr int kLaneRoiRows = 116;       ///< px, bottom rows that hold the road, Section 3.2.1
+inline constexpr int kLaneRoiRows = 116;  ///< px, bottom rows that hold the road, Section 3.2.1
 
 }  // namespace ades::pipeline

@@ -27,16 +27,16 @@ void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& p = {})
 /// Multiresolution Hough transform (Section 3.1.2, partitions of Section 3.2.1).
 struct MhtParams {
   RemapParams remap;
-  int roi_rows = kLaneRoiRows;                 ///< px, bottom rows processed, Section 3.2.1
-  int partition_widths[3] = {32, 64, 128};     ///< px, top to bottom, Section 3.2.1
-  int partition_heights[3] = {32, 42, 42};     ///< px, top to bottom, Section 3.2.1
-  double theta_step_deg = 1.0;                 ///< deg, Hough resolution, Section 3.1.3
-  double rho_step_px = 1.0;                    ///< px, Hough resolution, Section 3.1.3
-  double min_partition_votes = 0.5;            ///< x partition height: weakest candidate kept (ours)
-  double group_theta_deg = 5.0;                ///< deg, grouping by slope, Section 3.1.2 (value ours)
-  double group_r_px = 15.0;                    ///< px, grouping by distance, Section 3.1.2 (value ours)
-  int max_lanes = 3;                           ///< most intense clusters kept, Section 3.1.2
-  double min_cluster_intensity = 60.0;         ///< votes, cluster threshold, Section 3.1.2 (value ours)
+  int roi_rows = kLaneRoiRows;              ///< px, bottom rows processed, Section 3.2.1
+  int partition_widths[3] = {32, 64, 128};  ///< px, top to bottom, Section 3.2.1
+  int partition_heights[3] = {32, 42, 42};  ///< px, top to bottom, Section 3.2.1
+  double theta_step_deg = 1.0;              ///< deg, Hough resolution, Section 3.1.3
+  double rho_step_px = 1.0;                 ///< px, Hough resolution, Section 3.1.3
+  double min_partition_votes = 0.5;         ///< x partition height: weakest candidate kept (ours)
+  double group_theta_deg = 5.0;             ///< deg, grouping by slope, Section 3.1.2 (value ours)
+  double group_r_px = 15.0;             ///< px, grouping by distance, Section 3.1.2 (value ours)
+  int max_lanes = 3;                    ///< most intense clusters kept, Section 3.1.2
+  double min_cluster_intensity = 60.0;  ///< votes, cluster threshold, Section 3.1.2 (value ours)
   /// px, half-width of the band of partition pixels a candidate is refitted to (total least
   /// squares), 0 = the raw Hough peak (ours). On a binary, not edge, image the most voted line
   /// of a thick stripe is its long diagonal, several degrees off in a 32-42 row partition.
@@ -47,14 +47,14 @@ struct MhtParams {
 /// Classical Hough over the whole ROI (Section 3.2.2).
 struct ClassicalHoughParams {
   RemapParams remap;
-  int roi_rows = kLaneRoiRows;          ///< px, same ROI as the MHT, Section 3.2.2
-  double theta_step_deg = 1.0;          ///< deg
-  double rho_step_px = 1.0;             ///< px
-  int top_lines = 10;                   ///< most intense lines merged, Section 3.2.2
-  double merge_theta_deg = 5.0;         ///< deg, merging by theta (value ours)
-  double merge_r_px = 15.0;             ///< px, merging by r (value ours)
-  int max_lanes = 3;                    ///< lines kept, Section 3.2.2
-  double min_line_votes = 40.0;         ///< votes, weakest Hough line considered (ours)
+  int roi_rows = kLaneRoiRows;   ///< px, same ROI as the MHT, Section 3.2.2
+  double theta_step_deg = 1.0;   ///< deg
+  double rho_step_px = 1.0;      ///< px
+  int top_lines = 10;            ///< most intense lines merged, Section 3.2.2
+  double merge_theta_deg = 5.0;  ///< deg, merging by theta (value ours)
+  double merge_r_px = 15.0;      ///< px, merging by r (value ours)
+  int max_lanes = 3;             ///< lines kept, Section 3.2.2
+  double min_line_votes = 40.0;  ///< votes, weakest Hough line considered (ours)
 };
 
 struct LaneResult {

@@ -12,13 +12,13 @@ using Rgb = std::array<float, 3>;  ///< linear 0..1
 /// vary any of them.
 struct Lighting {
   std::string preset = "day";
-  double sun_elevation_deg = 50.0;   ///< deg above the horizon
-  double sun_azimuth_deg = 135.0;    ///< deg, compass (0 north, 90 east)
-  double sun_intensity = 1.0;        ///< 0..
-  double ambient = 0.45;             ///< 0.., sky light on every surface
-  double exposure = 1.0;             ///< multiplier before tone mapping
-  double fog_density = 0.0;          ///< 1/m, exponential fog
-  double rain = 0.0;                 ///< 0..1
+  double sun_elevation_deg = 50.0;  ///< deg above the horizon
+  double sun_azimuth_deg = 135.0;   ///< deg, compass (0 north, 90 east)
+  double sun_intensity = 1.0;       ///< 0..
+  double ambient = 0.45;            ///< 0.., sky light on every surface
+  double exposure = 1.0;            ///< multiplier before tone mapping
+  double fog_density = 0.0;         ///< 1/m, exponential fog
+  double rain = 0.0;                ///< 0..1
   Rgb sky_zenith = {0.35f, 0.55f, 0.85f};
   Rgb sky_horizon = {0.75f, 0.82f, 0.90f};
   Rgb sun_colour = {1.0f, 0.97f, 0.90f};
@@ -32,12 +32,12 @@ Lighting lightingPreset(const std::string& name);
 /// How lane markings are painted.
 struct MarkingStyle {
   std::string preset = "standard";
-  double line_width_m = 0.15;     ///< m, painted stripe width
-  double dash_length_m = 3.0;     ///< m
-  double gap_length_m = 5.0;      ///< m
+  double line_width_m = 0.15;                 ///< m, painted stripe width
+  double dash_length_m = 3.0;                 ///< m
+  double gap_length_m = 5.0;                  ///< m
   Rgb colour = {0.85f, 0.85f, 0.85f};         ///< albedo of edge and lane lines
   Rgb centre_colour = {0.85f, 0.85f, 0.85f};  ///< albedo of the centre line
-  bool centre_dashed = false;     ///< centre line dashed (true) or solid
+  bool centre_dashed = false;                 ///< centre line dashed (true) or solid
 };
 
 std::vector<std::string> markingPresetNames();

@@ -15,7 +15,6 @@ class NetworkBuildError : public std::runtime_error {
 
 /// Returns the path of a .net.xml. For the generated kinds it is written into work_dir (which
 /// must exist). The tool's own error output is part of the exception's message.
-std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir,
-                         std::uint32_t seed);
+std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, std::uint32_t seed);
 
 }  // namespace ades::sim

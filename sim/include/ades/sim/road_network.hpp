@@ -9,21 +9,22 @@
 namespace ades::sim {
 
 struct LaneGeometry {
-  std::string id;                       ///< SUMO lane id, e.g. "E0_1"
-  std::string edge_id;                  ///< SUMO edge id
-  int index = 0;                        ///< 0 = rightmost lane of the edge
-  std::vector<Eigen::Vector3d> shape;   ///< m, centreline in driving direction, network coords
-  double width_m = 3.2;                 ///< m
-  std::string left_neighbour;           ///< lane id on the left in the same edge, or empty
-  std::string right_neighbour;          ///< lane id on the right in the same edge, or empty
+  std::string id;                      ///< SUMO lane id, e.g. "E0_1"
+  std::string edge_id;                 ///< SUMO edge id
+  int index = 0;                       ///< 0 = rightmost lane of the edge
+  std::vector<Eigen::Vector3d> shape;  ///< m, centreline in driving direction, network coords
+  double width_m = 3.2;                ///< m
+  std::string left_neighbour;          ///< lane id on the left in the same edge, or empty
+  std::string right_neighbour;         ///< lane id on the right in the same edge, or empty
 };
 
 struct EdgeGeometry {
   std::string id;
   std::string from_junction;
   std::string to_junction;
-  std::vector<int> lanes;     ///< indices into RoadNetwork::lanes, rightmost first
-  std::string opposite_edge;  ///< edge from to_junction to from_junction sharing the centre, or empty
+  std::vector<int> lanes;  ///< indices into RoadNetwork::lanes, rightmost first
+  std::string
+      opposite_edge;  ///< edge from to_junction to from_junction sharing the centre, or empty
 };
 
 struct JunctionGeometry {
@@ -36,8 +37,8 @@ const char* toString(MarkingType t);
 
 /// A border between two lanes, or between a lane and the roadside, with its painted marking.
 struct LaneBoundary {
-  std::string id;                       ///< "<edge>:<k>", k = 0 right of lane 0, k = n left of lane n-1
-  std::string edge_id;                  ///< edge whose lanes it borders
+  std::string id;       ///< "<edge>:<k>", k = 0 right of lane 0, k = n left of lane n-1
+  std::string edge_id;  ///< edge whose lanes it borders
   std::vector<Eigen::Vector3d> polyline;  ///< m, along the edge's driving direction
   MarkingType type = MarkingType::kSolid;
   std::string left_lane;   ///< lane id on its left (for a centre line: the opposite edge's lane)
@@ -45,8 +46,8 @@ struct LaneBoundary {
 };
 
 struct RoadNetwork {
-  std::vector<LaneGeometry> lanes;      ///< normal lanes (junction-internal lanes left out)
-  std::vector<EdgeGeometry> edges;      ///< normal edges
+  std::vector<LaneGeometry> lanes;  ///< normal lanes (junction-internal lanes left out)
+  std::vector<EdgeGeometry> edges;  ///< normal edges
   std::vector<JunctionGeometry> junctions;
   std::vector<LaneBoundary> boundaries;  ///< from deriveBoundaries()
 

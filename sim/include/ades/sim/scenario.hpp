@@ -16,9 +16,9 @@ namespace ades::sim {
 struct NetworkSpec {
   enum class Kind { kNetFile, kPlainXml, kNetgenerate };
   Kind kind = Kind::kNetFile;
-  std::string net_file;   ///< kNetFile: absolute path of a .net.xml
-  std::string node_file;  ///< kPlainXml: absolute path of a .nod.xml
-  std::string edge_file;  ///< kPlainXml: absolute path of a .edg.xml
+  std::string net_file;          ///< kNetFile: absolute path of a .net.xml
+  std::string node_file;         ///< kPlainXml: absolute path of a .nod.xml
+  std::string edge_file;         ///< kPlainXml: absolute path of a .edg.xml
   std::string netgenerate_type;  ///< kNetgenerate: "grid", "spider" or "rand"
   /// kNetgenerate: extra options passed as --key value, in file order
   std::vector<std::pair<std::string, std::string>> netgenerate_options;
@@ -34,18 +34,18 @@ struct EgoSpec {
 
 /// A regression threshold on one metrics.json value (dotted path), checked after a run.
 struct Expectation {
-  std::string metric;        ///< dotted path into metrics.json, e.g. "lanes.mht.recall"
-  double min = -HUGE_VAL;    ///< the value must be >= min
-  double max = HUGE_VAL;     ///< the value must be <= max
-  int line = 0;              ///< 1-based position of the key in the scenario file
+  std::string metric;      ///< dotted path into metrics.json, e.g. "lanes.mht.recall"
+  double min = -HUGE_VAL;  ///< the value must be >= min
+  double max = HUGE_VAL;   ///< the value must be <= max
+  int line = 0;            ///< 1-based position of the key in the scenario file
   int column = 0;
 };
 
 struct Scenario {
   std::string name;
-  std::string source_file;  ///< absolute path of the YAML file
-  std::uint32_t seed = 1;   ///< drives every random choice (SUMO --seed, renderer noise)
-  double duration_s = 30.0;  ///< s of driving to score
+  std::string source_file;     ///< absolute path of the YAML file
+  std::uint32_t seed = 1;      ///< drives every random choice (SUMO --seed, renderer noise)
+  double duration_s = 30.0;    ///< s of driving to score
   double sumo_step_s = 0.001;  ///< s, SUMO's internal step; frames are sampled every 1/29.97 s
   NetworkSpec network;
   EgoSpec ego;
