@@ -32,10 +32,11 @@ install_missing() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# Build chatter goes to stderr so that stdout carries only the program's results.
 build() {
-  install_missing
+  install_missing >&2
   cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build_dir" -j "$jobs"
+  cmake --build "$build_dir" -j "$jobs" >&2
 }
 
 cmd="${1:-}"
