@@ -44,10 +44,31 @@ Eigen::Vector3d PinholeCamera::toCamera(const Eigen::Vector3d& world) const {
   return world_to_cam_ * (world - position_);
 }
 
+Eigen::Vector2d PinholeCamera::distort(const Eigen::Vector2d& uv) const {
+  if (!hasDistortion()) return uv;
+  const double x = (uv.x() - cx_) / fx_, y = (uv.y() - cy_) / fy_;
+  const double r2 = x * x + y * y;
+  const double f = 1.0 + params_.k1 * r2 + params_.k2 * r2 * r2;
+  return Eigen::Vector2d(fx_ * x * f + cx_, fy_ * y * f + cy_);
+}
+
+Eigen::Vector2d PinholeCamera::undistort(const Eigen::Vector2d& uv) const {
+  if (!hasDistortion()) return uv;
+  const double xd = (uv.x() - cx_) / fx_, yd = (uv.y() - cy_) / fy_;
+  double x = xd, y = yd;
+  for (int i = 0; i < 20; ++i) {
+    const double r2 = x * x + y * y;
+    const double f = 1.0 + params_.k1 * r2 + params_.k2 * r2 * r2;
+    x = xd / f;
+    y = yd / f;
+  }
+  return Eigen::Vector2d(fx_ * x + cx_, fy_ * y + cy_);
+}
+
 std::optional<Eigen::Vector2d> PinholeCamera::projectCamera(const Eigen::Vector3d& cam,
                                                             double near_m) const {
   if (cam.z() <= near_m) return std::nullopt;
-  return Eigen::Vector2d(fx_ * cam.x() / cam.z() + cx_, fy_ * cam.y() / cam.z() + cy_);
+  return distort(Eigen::Vector2d(fx_ * cam.x() / cam.z() + cx_, fy_ * cam.y() / cam.z() + cy_));
 }
 
 std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& world,
@@ -55,7 +76,8 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& wor
   return projectCamera(toCamera(world), near_m);
 }
 
-Eigen::Vector3d PinholeCamera::pixelRay(const Eigen::Vector2d& uv) const {
+Eigen::Vector3d PinholeCamera::pixelRay(const Eigen::Vector2d& distorted_uv) const {
+  const Eigen::Vector2d uv = undistort(distorted_uv);
   const Eigen::Vector3d cam((uv.x() - cx_) / fx_, (uv.y() - cy_) / fy_, 1.0);
   return (world_to_cam_.transpose() * cam).normalized();
 }

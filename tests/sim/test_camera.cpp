@@ -112,3 +112,32 @@ TEST(Camera, RejectsBadParams) {
 
 }  // namespace
 }  // namespace ades::sim
+
+namespace ades::sim {
+namespace {
+
+TEST(Camera, DistortionRoundTripAndRadialDirection) {
+  CameraParams p;
+  p.k1 = -0.2;
+  p.k2 = 0.05;
+  PinholeCamera cam(p);
+  for (const Eigen::Vector2d& uv :
+       {Eigen::Vector2d(10, 10), Eigen::Vector2d(500, 280), Eigen::Vector2d(255.5, 143.5)}) {
+    const Eigen::Vector2d d = cam.distort(uv);
+    EXPECT_NEAR((cam.undistort(d) - uv).norm(), 0.0, 1e-6);
+    // Barrel distortion (k1 < 0) pulls points toward the centre.
+    EXPECT_LE((d - Eigen::Vector2d(cam.cx(), cam.cy())).norm(),
+              (uv - Eigen::Vector2d(cam.cx(), cam.cy())).norm() + 1e-9);
+  }
+  VehiclePose pose;
+  cam.setVehiclePose(pose);
+  const auto g = cam.pixelToGround({40.0, 250.0});
+  ASSERT_TRUE(g.has_value());
+  const auto back = cam.project(*g);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(back->x(), 40.0, 1e-6);
+  EXPECT_NEAR(back->y(), 250.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace ades::sim

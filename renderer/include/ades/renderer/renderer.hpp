@@ -4,12 +4,14 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "ades/sim/camera.hpp"
 #include "ades/sim/environment.hpp"
 #include "ades/sim/road_network.hpp"
+#include "ades/sim/world.hpp"
 
 namespace ades::renderer {
 
@@ -30,6 +32,14 @@ struct RenderParams {
   double marking_aa_px = 1.0;
 };
 
+/// ID-buffer encoding: 0 sky, ground and road; signs kIdSignBase + instance_id (faces, and
+/// kIdSignBackBase + instance_id for backs and posts); vehicles kIdVehicleBase + index in the
+/// vector passed; scenery kIdScenery.
+inline constexpr int kIdSignBase = 1;            // .. 999999
+inline constexpr int kIdSignBackBase = 1000000;  // .. 1999999
+inline constexpr int kIdVehicleBase = 2000000;   // .. 2999999
+inline constexpr int kIdScenery = 3000000;
+
 class Renderer {
  public:
   /// Creates the offscreen context for frames of camera.width x camera.height. Throws
@@ -46,9 +56,22 @@ class Renderer {
   /// markings from the boundaries. seed varies surface texture only.
   void setScene(const sim::RoadNetwork& net, const sim::MarkingStyle& style, std::uint32_t seed);
 
+  /// Adds the rest of the static world: signs (faces with their catalog pictures, posts, plain
+  /// back faces) and scenery (buildings, trees, poles, lamps, sidewalks, curbs, tunnels).
+  /// Call after setScene(); replaces what an earlier call added.
+  void setWorld(const sim::Scenery& scenery, const std::vector<sim::SignInstance>& signs);
+
   /// Draws the scene through the camera. bgr becomes CV_8UC3 of the camera's size; it is
   /// reallocated only when its size or type differ.
   void render(const sim::PinholeCamera& camera, const sim::Lighting& light, cv::Mat& bgr);
+  /// The same with other vehicles drawn (they move, so they come per frame).
+  void render(const sim::PinholeCamera& camera, const sim::Lighting& light,
+              const std::vector<sim::VehicleState>& vehicles, cv::Mat& bgr);
+
+  /// ID buffer of the same view (no anti-aliasing): CV_32SC1, each pixel the id of the nearest
+  /// surface, encoded by the constants below. Ground truth uses it for visible fractions.
+  void renderIds(const sim::PinholeCamera& camera, const std::vector<sim::VehicleState>& vehicles,
+                 cv::Mat& ids);
 
  private:
   struct Impl;

@@ -24,6 +24,8 @@ struct CameraParams {
   double pitch_deg = 3.0;               ///< deg, nose up positive
   double forward_offset_m = -1.5;       ///< m, along the heading from the front bumper
   double lateral_offset_m = 0.0;        ///< m, left positive
+  double k1 = 0.0;  ///< radial lens distortion, OpenCV model x_d = x (1 + k1 r^2 + k2 r^4)
+  double k2 = 0.0;  ///< radial lens distortion, r^4 term
 };
 
 class PinholeCamera {
@@ -47,12 +49,18 @@ class PinholeCamera {
 
   /// World point to camera coordinates.
   Eigen::Vector3d toCamera(const Eigen::Vector3d& world) const;
-  /// Camera coordinates to pixel; nullopt when z <= near_m.
+  bool hasDistortion() const { return params_.k1 != 0.0 || params_.k2 != 0.0; }
+  /// Ideal (pinhole) pixel to the pixel the distorted lens shows it at.
+  Eigen::Vector2d distort(const Eigen::Vector2d& ideal_uv) const;
+  /// Inverse of distort() (fixed-point iteration).
+  Eigen::Vector2d undistort(const Eigen::Vector2d& distorted_uv) const;
+
+  /// Camera coordinates to pixel, lens distortion included; nullopt when z <= near_m.
   std::optional<Eigen::Vector2d> projectCamera(const Eigen::Vector3d& cam,
                                                double near_m = 0.05) const;
   /// World point to pixel; nullopt when behind the camera (z <= near_m).
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& world, double near_m = 0.05) const;
-  /// Unit ray through a pixel, in world coordinates.
+  /// Unit ray through a (distorted) pixel, in world coordinates.
   Eigen::Vector3d pixelRay(const Eigen::Vector2d& uv) const;
   /// Where the ray through a pixel meets the plane z = ground_z; nullopt above the horizon.
   std::optional<Eigen::Vector3d> pixelToGround(const Eigen::Vector2d& uv,
@@ -61,7 +69,7 @@ class PinholeCamera {
   double horizonRow() const;
 
   /// OpenGL matrices (column-major, right-handed, camera looking down -z) that rasterise
-  /// exactly the pixels project() predicts.
+  /// exactly the pixels project() predicts without distortion (the output stage applies it).
   Eigen::Matrix4f glProjection(double near_m, double far_m) const;
   Eigen::Matrix4f glView() const;
 

@@ -22,6 +22,10 @@ struct Lighting {
   Rgb sky_zenith = {0.35f, 0.55f, 0.85f};
   Rgb sky_horizon = {0.75f, 0.82f, 0.90f};
   Rgb sun_colour = {1.0f, 0.97f, 0.90f};
+  bool shadows = true;               ///< sun casts shadows (shadow mapping)
+  double headlight_intensity = 0.0;  ///< 0.., ego low beams
+  double lamp_intensity = 0.0;       ///< 0.., street and tunnel lamps
+  double retroreflection = 0.0;      ///< 0.., extra return of signs and paint toward the camera
 };
 
 /// Names accepted by lightingPreset().

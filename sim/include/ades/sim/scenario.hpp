@@ -41,6 +41,69 @@ struct Expectation {
   int column = 0;
 };
 
+/// One sign placed explicitly along an edge.
+struct SignPlacement {
+  std::string class_key;          ///< SignClass::key
+  std::string edge_id;            ///< edge it stands along
+  double pos_m = 0.0;             ///< m along the edge from its start, <= the edge's length
+  bool left_side = false;         ///< left of the driving direction (default right)
+  double lateral_offset_m = 0.8;  ///< m, from the road's outer edge outward to the post
+  double mount_height_m = 2.2;    ///< m, road to the face centre
+  double yaw_deg = 0.0;           ///< deg, extra turn of the face away from facing traffic
+  double face_size_m = 0.7;       ///< m, 0.6, 0.7 or 0.9 (Turkish standard sizes)
+  double fade = 0.0;              ///< 0..1
+  double tilt_deg = 0.0;          ///< deg, rotation of the face about its normal
+  int line = 0;                   ///< position in the scenario file, for errors found later
+  int column = 0;
+};
+
+/// Signs scattered along the ego route at random (from the scenario seed).
+struct SignScatter {
+  bool enabled = false;
+  double spacing_m = 60.0;  ///< m, mean distance between signs along the route
+  /// Weights by family ("warning", "prohibition", "regulatory", "informational") or class key.
+  std::vector<std::pair<std::string, double>> mix;
+  double face_size_m = 0.7;    ///< m
+  double left_fraction = 0.0;  ///< share placed on the left side
+};
+
+/// Other traffic, inserted by the session from the scenario seed.
+struct TrafficSpec {
+  double vehicles_per_km = 0.0;  ///< vehicles per km of lane, kept roughly constant
+  double truck_fraction = 0.1;   ///< share of trucks
+  double red_fraction = 0.15;    ///< share of red bodies (the thesis' false-positive source)
+};
+
+/// Roadside scenery generated from the seed.
+struct SceneryParams {
+  bool enabled = true;
+  double building_density = 0.5;  ///< 0..1, share of frontage with buildings
+  double tree_density = 0.5;      ///< 0..1
+  bool sidewalks = true;          ///< sidewalks and curbs along edges
+  bool street_lamps = true;       ///< lamp posts (lit at night)
+  double lamp_spacing_m = 35.0;   ///< m
+};
+
+struct TunnelSpec {
+  std::string edge_id;  ///< edge it covers (and its opposite edge)
+  double start_m = 0;   ///< m along the edge
+  double end_m = 0;     ///< m along the edge, > start_m
+  int line = 0;
+  int column = 0;
+};
+
+/// Sensor and output-stage effects (seeded).
+struct SensorParams {
+  double noise_sigma = 0.0;          ///< 8-bit levels, Gaussian read noise at gain 1
+  double shot_noise = 0.0;           ///< 0.., shot-noise scale (variance proportional to signal)
+  double gain = 1.0;                 ///< analogue gain; noise grows with it
+  double exposure_time_s = 0.0;      ///< s, motion blur length = speed x exposure time
+  double vignetting = 0.0;           ///< 0..1, corner darkening
+  bool auto_exposure = false;        ///< exposure follows scene brightness with a lag
+  double auto_exposure_tau_s = 0.8;  ///< s, time constant of that lag
+  int jpeg_quality = 0;              ///< 1..100, 0 = no JPEG round trip
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;     ///< absolute path of the YAML file
@@ -52,6 +115,12 @@ struct Scenario {
   CameraParams camera;
   Lighting lighting;
   MarkingStyle markings;
+  std::vector<SignPlacement> signs;  ///< explicit placements, in file order
+  SignScatter scatter;
+  TrafficSpec traffic;
+  SceneryParams scenery;
+  std::vector<TunnelSpec> tunnels;
+  SensorParams sensor;
   std::vector<Expectation> expectations;  ///< from the optional `expect` map, in file order
 };
 

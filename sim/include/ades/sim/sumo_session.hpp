@@ -9,6 +9,7 @@
 #include "ades/sim/road_network.hpp"
 #include "ades/sim/scenario.hpp"
 #include "ades/sim/vehicle_pose.hpp"
+#include "ades/sim/world.hpp"
 
 namespace ades::sim {
 
@@ -42,6 +43,11 @@ class SumoSession {
   bool egoActive() const;
   /// Ego state now. Throws SumoError when the ego is not active.
   VehiclePose egoPose() const;
+  /// Starts other traffic: vehicles on random routes from the seed, topped up during stepTo()
+  /// to keep about spec.vehicles_per_km on the network. No-op for vehicles_per_km == 0.
+  void addTraffic(const TrafficSpec& spec, std::uint32_t seed);
+  /// Every vehicle but the ego, now. Colours and kinds are fixed per vehicle id (seeded).
+  std::vector<VehicleState> vehicles() const;
   /// Lane, edge and junction geometry with the derived lane boundaries.
   RoadNetwork network() const;
 };

@@ -1,0 +1,30 @@
+#pragma once
+/// The Turkish traffic-sign catalog (thesis Appendices C-F): stable class ids, official codes,
+/// readable names, family and face shape. The pictures are drawn by the renderer from this.
+#include <string>
+#include <vector>
+
+namespace ades::sim {
+
+enum class SignFamily { kWarning, kProhibition, kRegulatory, kInformational };
+enum class SignShape { kCircle, kTriangle, kInvertedTriangle, kOctagon, kRectangle };
+
+const char* toString(SignFamily f);
+const char* toString(SignShape s);  ///< "circle", "triangle", "inverted_triangle", ...
+
+struct SignClass {
+  int id = 0;           ///< stable class id; never reused or renumbered
+  std::string key;      ///< stable snake_case name used in scenario files, e.g. "speed_limit_50"
+  std::string tr_code;  ///< official Turkish code (e.g. "TT-29"), empty where none is known
+  std::string name;     ///< readable English name
+  SignFamily family = SignFamily::kWarning;
+  SignShape shape = SignShape::kTriangle;
+};
+
+/// All classes, ordered by id.
+const std::vector<SignClass>& signCatalog();
+/// nullptr when unknown.
+const SignClass* findSignClass(const std::string& key);
+const SignClass* findSignClass(int id);
+
+}  // namespace ades::sim

@@ -1,0 +1,74 @@
+#pragma once
+/// What besides the road the world holds: signs, other vehicles, roadside scenery. The renderer
+/// draws these and ground truth projects them, through the same camera.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ades/sim/environment.hpp"
+#include "ades/sim/sign_catalog.hpp"
+
+namespace ades::sim {
+
+/// A sign standing in the world.
+struct SignInstance {
+  int instance_id = 0;  ///< unique in the scenario, > 0 (0 is "no sign" in ID buffers)
+  int class_id = 0;     ///< SignClass::id
+  Eigen::Vector3d face_centre_m = Eigen::Vector3d::Zero();  ///< m, network coords
+  double facing_rad = 0.0;   ///< rad, CCW from +x: direction the face looks toward
+  double face_size_m = 0.7;  ///< m, diameter / side / width (60, 70 or 90 cm standard)
+  double fade = 0.0;         ///< 0..1, colours washed toward grey
+  double tilt_rad = 0.0;     ///< rad, rotation of the face about its normal
+  bool has_post = true;      ///< a grey post from the ground to the face
+  std::string edge_id;       ///< edge it was placed along (for reports)
+};
+
+/// Another road user at one time.
+struct VehicleState {
+  std::string id;
+  bool truck = false;
+  Eigen::Vector3d front_m = Eigen::Vector3d::Zero();  ///< m, centre of the front bumper (SUMO)
+  double heading_rad = 0.0;                           ///< rad, CCW from +x
+  double length_m = 4.5;                              ///< m
+  double width_m = 1.8;                               ///< m
+  double height_m = 1.5;                              ///< m
+  Rgb colour = {0.6f, 0.6f, 0.6f};                    ///< body albedo
+};
+
+struct SceneryObject {
+  enum class Kind { kBuilding, kTree, kPole, kStreetLamp };
+  Kind kind = Kind::kBuilding;
+  Eigen::Vector3d base_m = Eigen::Vector3d::Zero();  ///< m, centre of the footprint on the ground
+  double yaw_rad = 0.0;                              ///< rad
+  double length_m = 10;                              ///< m, along yaw
+  double width_m = 10;                               ///< m
+  double height_m = 10;                              ///< m
+  Rgb colour = {0.7f, 0.7f, 0.7f};
+};
+
+/// Roadside strips drawn beside the carriageway.
+struct RoadsideStrip {
+  enum class Kind { kSidewalk, kCurb };
+  Kind kind = Kind::kSidewalk;
+  std::vector<Eigen::Vector3d> left_m;   ///< m, one border
+  std::vector<Eigen::Vector3d> right_m;  ///< m, the other border, same count
+  double height_m = 0.12;                ///< m, top above the road
+};
+
+/// A tunnel shell over a stretch of an edge (and its opposite edge).
+struct TunnelGeometry {
+  std::vector<Eigen::Vector3d> centre_m;  ///< m, road centreline through the tunnel
+  double half_width_m = 6.0;              ///< m, wall distance from the centreline
+  double height_m = 5.5;                  ///< m, ceiling above the road
+  double lamp_spacing_m = 12.0;           ///< m, ceiling lamps along it
+};
+
+struct Scenery {
+  std::vector<SceneryObject> objects;
+  std::vector<RoadsideStrip> strips;
+  std::vector<TunnelGeometry> tunnels;
+};
+
+}  // namespace ades::sim
