@@ -5,6 +5,8 @@ add_library(ades_sim
   src/scenario.cpp
   src/network_builder.cpp
   src/sumo_session.cpp
+  src/sign_catalog.cpp
+  src/world_builder.cpp
 )
 add_library(ades::sim ALIAS ades_sim)
 target_include_directories(ades_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -21,3 +21,9 @@ ades_add_test(test_sumo_session
   LIBS ades::sim)
 
 ades_add_test(test_camera SOURCES test_camera.cpp LIBS ades::sim)
+
+# Other traffic in the SUMO session.
+ades_add_test(test_traffic SOURCES test_traffic.cpp LIBS ades::sim)
+
+# Sign placement and scenery generation.
+ades_add_test(test_world_builder SOURCES test_world_builder.cpp LIBS ades::sim)
