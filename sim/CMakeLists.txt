@@ -6,6 +6,7 @@ add_library(ades_sim
   src/network_builder.cpp
   src/sumo_session.cpp
   src/sign_catalog.cpp
+  src/sign_outline.cpp
   src/world_builder.cpp
 )
 add_library(ades::sim ALIAS ades_sim)

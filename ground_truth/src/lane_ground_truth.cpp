@@ -48,6 +48,16 @@ std::vector<LaneBoundaryGt> computeLaneGroundTruth(const sim::RoadNetwork& net,
                                                    const sim::PinholeCamera& camera,
                                                    const sim::VehiclePose& ego,
                                                    const LaneGtParams& p) {
+  return computeLaneGroundTruth(net, camera, ego, cv::Mat(), sim::MarkingStyle{}, p);
+}
+
+std::vector<LaneBoundaryGt> computeLaneGroundTruth(const sim::RoadNetwork& net,
+                                                   const sim::PinholeCamera& camera,
+                                                   const sim::VehiclePose& ego, const cv::Mat& ids,
+                                                   const sim::MarkingStyle& style,
+                                                   const LaneGtParams& p) {
+  CV_Assert(ids.empty() || (ids.type() == CV_32SC1 && ids.rows == camera.height() &&
+                            ids.cols == camera.width()));
   CV_Assert(p.roi_rows > 0 && p.roi_rows <= camera.height() && p.sample_step_m > 0 &&
             p.image_step_px > 0);
   const pipeline::PolarFrame frame = pipeline::thesisReference(camera.width(), camera.height());
@@ -109,8 +119,23 @@ std::vector<LaneBoundaryGt> computeLaneGroundTruth(const sim::RoadNetwork& net,
     }
     samples.push_back(img.back());
 
+    double visible = 1.0;
+    if (!ids.empty()) {
+      long open_px = 0;
+      for (const auto& q : samples) {
+        const int x = std::clamp(cvRound(q.x), 0, ids.cols - 1);
+        const int y = std::clamp(cvRound(q.y), 0, ids.rows - 1);
+        open_px += ids.at<int>(y, x) == 0;
+      }
+      visible = double(open_px) / double(samples.size());
+      if (visible < p.min_visible_fraction) continue;
+    }
+
     LaneBoundaryGt g;
     g.boundary_id = b.id;
+    g.visible_fraction = visible;
+    const sim::Rgb& rgb = b.type == sim::MarkingType::kCentre ? style.centre_colour : style.colour;
+    g.colour = rgb[2] < 0.5f * rgb[0] ? "yellow" : "white";
     g.type = b.type;
     g.image_polyline = std::move(img);
     g.line = pipeline::fitLine(samples, frame);

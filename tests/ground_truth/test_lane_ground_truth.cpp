@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ades/ground_truth/lane_ground_truth.hpp"
+#include "ades/sim/world.hpp"
 #include "road_fixture.hpp"
 
 namespace ades::ground_truth {
@@ -114,6 +115,43 @@ TEST(LaneGroundTruth, MinVisibleRowsFilters) {
   for (const auto& g : all) min_rows = std::min(min_rows, g.visible_rows);
   p.min_visible_rows = min_rows + 1.0;
   EXPECT_EQ(computeLaneGroundTruth(net, cam, ego, p).size(), all.size() - 1);
+}
+
+}  // namespace
+}  // namespace ades::ground_truth
+
+namespace ades::ground_truth {
+namespace {
+
+TEST(LaneGroundTruth, OcclusionAndColour) {
+  const auto net = testing::straightTwoWayRoad();
+  sim::PinholeCamera cam;
+  sim::VehiclePose ego;
+  ego.x_m = 100;
+  ego.y_m = -1.75;
+  ego.lane_id = "E0_0";
+  cam.setVehiclePose(ego);
+  cv::Mat ids(cam.height(), cam.width(), CV_32SC1, cv::Scalar(0));
+  const auto style = sim::markingPreset("yellow_centre");
+  const auto open = computeLaneGroundTruth(net, cam, ego, ids, style);
+  ASSERT_EQ(open.size(), 3u);
+  for (const auto& g : open) {
+    EXPECT_DOUBLE_EQ(g.visible_fraction, 1.0);
+    EXPECT_EQ(g.colour, g.type == sim::MarkingType::kCentre ? "yellow" : "white");
+  }
+  // A vehicle covering the image right of the vanishing point hides the right edge line.
+  ids(cv::Rect(254, 0, cam.width() - 254, cam.height())).setTo(sim::kIdVehicleBase);
+  const auto hidden = computeLaneGroundTruth(net, cam, ego, ids, style);
+  for (const auto& g : hidden) EXPECT_NE(g.boundary_id, "E0:0");
+  EXPECT_EQ(hidden.size(), 2u);
+  LaneGtParams keep_all;
+  keep_all.min_visible_fraction = 0.0;
+  const auto all = computeLaneGroundTruth(net, cam, ego, ids, style, keep_all);
+  ASSERT_EQ(all.size(), 3u);
+  for (const auto& g : all)
+    if (g.boundary_id == "E0:0") {
+      EXPECT_LT(g.visible_fraction, 0.05);
+    }
 }
 
 }  // namespace

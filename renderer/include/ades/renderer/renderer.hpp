@@ -32,13 +32,11 @@ struct RenderParams {
   double marking_aa_px = 1.0;
 };
 
-/// ID-buffer encoding: 0 sky, ground and road; signs kIdSignBase + instance_id (faces, and
-/// kIdSignBackBase + instance_id for backs and posts); vehicles kIdVehicleBase + index in the
-/// vector passed; scenery kIdScenery.
-inline constexpr int kIdSignBase = 1;            // .. 999999
-inline constexpr int kIdSignBackBase = 1000000;  // .. 1999999
-inline constexpr int kIdVehicleBase = 2000000;   // .. 2999999
-inline constexpr int kIdScenery = 3000000;
+// ID-buffer encoding (sim/world.hpp, shared with ground truth).
+using sim::kIdScenery;
+using sim::kIdSignBackBase;
+using sim::kIdSignBase;
+using sim::kIdVehicleBase;
 
 class Renderer {
  public:

@@ -1,6 +1,7 @@
 #pragma once
 /// The Turkish traffic-sign catalog (thesis Appendices C-F): stable class ids, official codes,
 /// readable names, family and face shape. The pictures are drawn by the renderer from this.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ struct SignClass {
   SignFamily family = SignFamily::kWarning;
   SignShape shape = SignShape::kTriangle;
 };
+
+/// Outline of a face of the given shape in face coordinates: x right, y up, centred, in units
+/// of the face size (the picture's square is [-0.5, 0.5]^2). Counter-clockwise. Circles are
+/// 48-gons. The pictures (renderer::drawSign) fill exactly this outline, and ground truth
+/// projects it.
+std::vector<std::array<double, 2>> signOutline(SignShape shape);
 
 /// All classes, ordered by id.
 const std::vector<SignClass>& signCatalog();

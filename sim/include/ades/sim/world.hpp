@@ -12,6 +12,14 @@
 
 namespace ades::sim {
 
+/// ID-buffer encoding: 0 sky, ground and road; signs kIdSignBase + instance_id (faces, and
+/// kIdSignBackBase + instance_id for backs and posts); vehicles kIdVehicleBase + index in the
+/// vector passed; scenery kIdScenery.
+inline constexpr int kIdSignBase = 1;            // .. 999999
+inline constexpr int kIdSignBackBase = 1000000;  // .. 1999999
+inline constexpr int kIdVehicleBase = 2000000;   // .. 2999999
+inline constexpr int kIdScenery = 3000000;
+
 /// A sign standing in the world.
 struct SignInstance {
   int instance_id = 0;  ///< unique in the scenario, > 0 (0 is "no sign" in ID buffers)

@@ -1,0 +1,38 @@
+#include <cmath>
+
+#include "ades/sim/sign_catalog.hpp"
+
+namespace ades::sim {
+
+std::vector<std::array<double, 2>> signOutline(SignShape shape) {
+  std::vector<std::array<double, 2>> o;
+  const double h = std::sqrt(3.0) / 4.0;  // half the height of an equilateral triangle of side 1
+  switch (shape) {
+    case SignShape::kCircle:
+      for (int i = 0; i < 48; ++i) {
+        const double a = 2 * M_PI * i / 48;
+        o.push_back({0.5 * std::cos(a), 0.5 * std::sin(a)});
+      }
+      break;
+    case SignShape::kTriangle:  // vertex up, side 1, centred in the square
+      o = {{-0.5, -h}, {0.5, -h}, {0.0, h}};
+      break;
+    case SignShape::kInvertedTriangle:
+      o = {{-0.5, h}, {0.0, -h}, {0.5, h}};
+      break;
+    case SignShape::kOctagon: {  // 1 across the flats
+      const double r = 0.5 / std::cos(M_PI / 8);
+      for (int i = 0; i < 8; ++i) {
+        const double a = M_PI / 8 + i * M_PI / 4;
+        o.push_back({r * std::cos(a), r * std::sin(a)});
+      }
+      break;
+    }
+    case SignShape::kRectangle:  // the whole square
+      o = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+      break;
+  }
+  return o;
+}
+
+}  // namespace ades::sim
