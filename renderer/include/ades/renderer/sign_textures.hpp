@@ -11,7 +11,12 @@ namespace ades::renderer {
 /// so a triangle's corners are transparent.
 cv::Mat drawSign(const sim::SignClass& sign, int size_px = 256);
 
+/// Columns of catalogContactSheet.
+inline constexpr int kContactSheetColumns = 8;
+
 /// One picture of the whole catalog: a grid of faces on grey with id, code and name under each.
+/// BGR (CV_8UC3); cells of cell_px squared in catalog order, row by row, kContactSheetColumns
+/// wide: kContactSheetColumns * cell_px by ceil(classes / kContactSheetColumns) * cell_px.
 cv::Mat catalogContactSheet(int cell_px = 160);
 
 }  // namespace ades::renderer
