@@ -8,14 +8,18 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 namespace ades::sim {
@@ -29,11 +33,79 @@ constexpr double kPi = 3.14159265358979323846;
 /// libsumo is process-global, so is the session's state.
 std::atomic<bool> g_session_live{false};
 
+// Other traffic (addTraffic, vehicles()):
+// - Cars ("ades_car", 4.5 x 1.8 x 1.5 m) and trucks ("ades_truck", 10 x 2.5 x 3.2 m) copied from
+//   SUMO's default type (Krauss, sigma 0.5, speed factor ~N(1, 0.1)), on random routes drawn from
+//   a std::mt19937 seeded with the traffic seed: origin edge weighted by car-lane length,
+//   destination uniform, shortest route by Simulation::findRoute, departure at a random
+//   numeric position along the origin edge, departLane "best", departSpeed "max" (the highest
+//   safe speed). Target count: vehicles_per_km x km of normal lanes open to cars, ego excluded.
+// - The first fill runs at the first step after addTraffic (after the ego's own first step if
+//   the ego was added), so the vehicles stand spread over the network from the start. SUMO
+//   refuses ~20 % of that fill (not safe at the departure speed next to another new vehicle;
+//   without --eager-insert a refusal also holds back the other new vehicles on that edge in
+//   that step): those are removed and redrawn one step later, up to kInitialFillRounds times;
+//   the grid tests are full after 4 steps. Nothing is placed within 30 m of the ego.
+// - Then a top-up at every whole second of SUMO time (never depending on how the caller slices
+//   time): vehicles on the last edge of their route get a new random destination (so they do
+//   not vanish in mid network), traffic vehicles SUMO did not insert are removed, and missing
+//   ones are added, none within 100 m of the ego so nothing pops up in front of the camera.
+// - Traffic drivers decide every kTrafficActionStepS (SUMO's action step length) instead of
+//   every 1 ms step: about 5x cheaper. SUMO then switches the whole simulation, ego included,
+//   to the ballistic position update (it says so in a warning); at 1 ms steps that moves an
+//   accelerating vehicle by a x step / 2 per second of acceleration, i.e. millimetres.
+constexpr const char* kCarType = "ades_car";
+constexpr const char* kTruckType = "ades_truck";
+constexpr const char* kTrafficPrefix = "traffic_";  ///< traffic vehicle ids: traffic_<n>
+constexpr long long kTopUpPeriodMs = 1000;          ///< ms of SUMO time between top-ups
+constexpr double kTrafficActionStepS = 0.1;         ///< s, traffic drivers' decision interval
+constexpr int kInitialFillRounds = 20;              ///< see TrafficState::fill_rounds_left
+/// m, no initial vehicle is inserted closer than this to the ego (covers +-30 m on its lane).
+constexpr double kInitialEgoClearanceM = 30.0;
+/// m, no top-up vehicle appears closer than this to the ego (no pop-in right in view).
+constexpr double kTopUpEgoClearanceM = 100.0;
+
 enum class EgoState { kNone, kAdded, kInserted };
+
+/// Fixed look of one traffic vehicle.
+struct TrafficLook {
+  bool truck = false;
+  double length_m = 4.5;  ///< m
+  double width_m = 1.8;   ///< m
+  double height_m = 1.5;  ///< m
+  Rgb colour = {0.6f, 0.6f, 0.6f};
+};
+
+/// An edge traffic may start on.
+struct OriginEdge {
+  std::string id;
+  double length_m = 0;      ///< m, shortest of its lanes
+  double cum_weight_m = 0;  ///< m, running sum of lane lengths (this edge included)
+};
+
+struct TrafficState {
+  bool enabled = false;
+  TrafficSpec spec;
+  std::uint32_t seed = 1;
+  std::mt19937 rng;
+  std::vector<OriginEdge> edges;  ///< normal edges open to passenger cars
+  double lane_length_m = 0;       ///< m, total length of those edges' car lanes
+  long long target = 0;           ///< vehicles to keep on the network
+  long long next_check_ms = 0;    ///< ms, SUMO time of the next top-up
+  /// Top-ups left that run one SUMO step after the previous one: the initial fill retries the
+  /// vehicles SUMO could not insert at once, so the network is full within a few ms.
+  int fill_rounds_left = kInitialFillRounds;
+  long long next_id = 0;  ///< number in the next vehicle id
+};
 
 struct SessionState {
   std::string net_file;
+  std::uint32_t sumo_seed = 1;
   EgoState ego = EgoState::kNone;
+  TrafficState traffic;
+  /// Per vehicle id; filled on insertion (or on first sight for vehicles SUMO brought itself),
+  /// pruned at top-ups. vehicles() is const but this is a cache of fixed per-id data.
+  std::unordered_map<std::string, TrafficLook> looks;
 };
 SessionState g_state;
 
@@ -260,6 +332,224 @@ bool egoInNetwork() {
   return std::find(ids.begin(), ids.end(), kEgoId) != ids.end();
 }
 
+/// Uniform in [0, 1) from the raw generator output (std::uniform_real_distribution is not the
+/// same across standard libraries; mt19937's output is).
+double uniform01(std::mt19937& rng) {
+  return static_cast<double>(rng()) / 4294967296.0;
+}
+
+std::uint64_t splitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// Hash of (seed, id): FNV-1a over the id, mixed with the seed.
+std::uint64_t lookHash(std::uint32_t seed, const std::string& id) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : id) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return splitMix64(h ^ splitMix64(seed));
+}
+
+/// Body colour fixed by (seed, id): red with probability red_fraction, else from a palette of
+/// common car colours (none of them reddish).
+Rgb bodyColour(std::uint32_t seed, const std::string& id, double red_fraction) {
+  std::uint64_t h = lookHash(seed, id);
+  auto next = [&h] {
+    h = splitMix64(h);
+    return static_cast<double>(h >> 11) / 9007199254740992.0;  // [0, 1)
+  };
+  const double red = next();
+  const double vary = 0.9 + 0.2 * next();  // +-10 % brightness
+  if (red < red_fraction) {
+    return {static_cast<float>(0.7 * vary), static_cast<float>(0.05 * vary),
+            static_cast<float>(0.05 * vary)};
+  }
+  static const Rgb kPalette[] = {
+      {0.80f, 0.80f, 0.78f},   // white
+      {0.80f, 0.80f, 0.78f},   // white (the most common colour)
+      {0.50f, 0.52f, 0.55f},   // silver
+      {0.50f, 0.52f, 0.55f},   // silver
+      {0.20f, 0.20f, 0.21f},   // grey
+      {0.03f, 0.03f, 0.035f},  // black
+      {0.03f, 0.03f, 0.035f},  // black
+      {0.03f, 0.06f, 0.20f},   // dark blue
+      {0.04f, 0.14f, 0.06f},   // dark green
+      {0.60f, 0.52f, 0.38f},   // beige
+      {0.25f, 0.40f, 0.60f},   // light blue
+  };
+  constexpr size_t kCount = sizeof(kPalette) / sizeof(kPalette[0]);
+  const Rgb& c = kPalette[std::min(kCount - 1, static_cast<size_t>(next() * kCount))];
+  return {static_cast<float>(std::min(1.0, c[0] * vary)),
+          static_cast<float>(std::min(1.0, c[1] * vary)),
+          static_cast<float>(std::min(1.0, c[2] * vary))};
+}
+
+bool allowsClass(const std::vector<std::string>& allowed, const char* vclass) {
+  return allowed.empty() || std::find(allowed.begin(), allowed.end(), vclass) != allowed.end();
+}
+
+/// A type copied from SUMO's default car, with the given body and driver.
+void defineType(const char* id, const char* vclass, double length_m, double width_m,
+                double height_m, double accel_mps2, double decel_mps2, double max_speed_mps) {
+  libsumo::VehicleType::copy("DEFAULT_VEHTYPE", id);
+  libsumo::VehicleType::setVehicleClass(id, vclass);
+  libsumo::VehicleType::setLength(id, length_m);
+  libsumo::VehicleType::setWidth(id, width_m);
+  libsumo::VehicleType::setHeight(id, height_m);
+  libsumo::VehicleType::setMinGap(id, 2.5);
+  libsumo::VehicleType::setAccel(id, accel_mps2);
+  libsumo::VehicleType::setDecel(id, decel_mps2);
+  libsumo::VehicleType::setEmergencyDecel(id, 9.0);
+  libsumo::VehicleType::setImperfection(id, 0.5);  // Krauss sigma: some dawdling
+  libsumo::VehicleType::setMaxSpeed(id, max_speed_mps);
+  // Decide (car following, lane changes) every 100 ms like a driver, not every 1 ms SUMO step;
+  // positions still advance every step. This makes traffic about 10x cheaper to simulate.
+  // SUMO wants a whole number of steps.
+  const double step = libsumo::Simulation::getDeltaT();
+  libsumo::VehicleType::setActionStepLength(
+      id, step * std::max(1.0, std::round(kTrafficActionStepS / step)));
+}
+
+/// Look of a vehicle that was not inserted by the traffic code, from its type.
+TrafficLook lookFromType(const std::string& vehicle_id) {
+  const std::string type = libsumo::Vehicle::getTypeID(vehicle_id);
+  TrafficLook look;
+  look.truck = libsumo::VehicleType::getVehicleClass(type) == "truck";
+  look.length_m = libsumo::VehicleType::getLength(type);
+  look.width_m = libsumo::VehicleType::getWidth(type);
+  look.height_m = libsumo::VehicleType::getHeight(type);
+  const TrafficState& t = g_state.traffic;
+  look.colour = bodyColour(t.enabled ? t.seed : g_state.sumo_seed, vehicle_id,
+                           t.enabled ? t.spec.red_fraction : TrafficSpec{}.red_fraction);
+  return look;
+}
+
+/// Shortest route for the type, empty when there is none. An edge to itself is the one-edge
+/// route (SUMO would want a loop).
+std::vector<std::string> findEdges(const std::string& from, const std::string& to,
+                                   const char* type) {
+  if (from == to) return {from};
+  try {
+    return libsumo::Simulation::findRoute(from, to, type).edges;
+  } catch (const std::exception&) {
+    return {};  // e.g. the type may not use the origin edge
+  }
+}
+
+/// A uniformly drawn edge traffic may use.
+const std::string& randomEdge(TrafficState& t) {
+  return t
+      .edges[std::min(t.edges.size() - 1, static_cast<size_t>(uniform01(t.rng) * t.edges.size()))]
+      .id;
+}
+
+/// Gives traffic vehicles on the last edge of their route a new random destination, so they
+/// keep driving instead of vanishing at a junction in mid network. Vehicles only leave where
+/// no new destination can be reached (dead ends).
+void extendRoutes(TrafficState& t, const std::vector<std::string>& on_road) {
+  for (const auto& id : on_road) {
+    if (id.rfind(kTrafficPrefix, 0) != 0) continue;
+    const std::string road = libsumo::Vehicle::getRoadID(id);
+    if (road.empty() || isInternal(road)) continue;  // checked again at the next top-up
+    const std::vector<std::string> route = libsumo::Vehicle::getRoute(id);
+    if (route.empty() || route.back() != road) continue;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const std::string& dest = randomEdge(t);
+      if (dest == road) continue;
+      try {
+        libsumo::Vehicle::changeTarget(id, dest);
+      } catch (const std::exception&) {
+        continue;  // unreachable from here
+      }
+      const std::vector<std::string> now = libsumo::Vehicle::getRoute(id);
+      if (!now.empty() && now.back() == dest) break;
+    }
+  }
+}
+
+/// Tries to add one vehicle on a random route. False when the draw gave no usable route or
+/// position (the caller retries).
+bool addRandomVehicle(TrafficState& t, const Eigen::Vector2d* ego_xy, double clearance_m) {
+  const double total = t.edges.back().cum_weight_m;
+  const double w = uniform01(t.rng) * total;
+  const auto origin_it =
+      std::upper_bound(t.edges.begin(), t.edges.end(), w,
+                       [](double x, const OriginEdge& e) { return x < e.cum_weight_m; });
+  const OriginEdge& origin = origin_it == t.edges.end() ? t.edges.back() : *origin_it;
+  const std::string& dest = randomEdge(t);
+  const bool truck = uniform01(t.rng) < t.spec.truck_fraction;
+  const double u_pos = uniform01(t.rng);
+
+  const TrafficLook look = [&] {
+    TrafficLook l;
+    l.truck = truck;
+    l.length_m = truck ? 10.0 : 4.5;
+    l.width_m = truck ? 2.5 : 1.8;
+    l.height_m = truck ? 3.2 : 1.5;
+    return l;
+  }();
+  // departPos is the front bumper: keep the whole body on the edge, 0.5 m from either end.
+  const double lo = look.length_m + 0.5;
+  const double hi = origin.length_m - 0.5;
+  if (hi <= lo) return false;
+  const double pos = lo + u_pos * (hi - lo);
+  if (ego_xy != nullptr) {
+    const int lanes = libsumo::Edge::getLaneNumber(origin.id);
+    for (int k = 0; k < lanes; ++k) {
+      const libsumo::TraCIPosition p = libsumo::Simulation::convert2D(origin.id, pos, k);
+      if ((Eigen::Vector2d(p.x, p.y) - *ego_xy).norm() < clearance_m) return false;
+    }
+  }
+  const char* type = truck ? kTruckType : kCarType;
+  std::vector<std::string> edges = findEdges(origin.id, dest, type);
+  if (edges.empty()) return false;
+  const std::string id = kTrafficPrefix + std::to_string(t.next_id++);
+  const std::string route_id = id + "_route";
+  libsumo::Route::add(route_id, edges);
+  libsumo::Vehicle::add(id, route_id, type, "now", "best", number(pos), "max");
+  TrafficLook stored = look;
+  stored.colour = bodyColour(t.seed, id, t.spec.red_fraction);
+  g_state.looks[id] = stored;
+  return true;
+}
+
+/// Keeps about t.target traffic vehicles on the network: drops traffic vehicles SUMO could not
+/// insert since the last top-up and adds new ones on random routes. Returns how many were
+/// missing.
+long long topUpTraffic(TrafficState& t) {
+  const std::vector<std::string> on_road = libsumo::Vehicle::getIDList();
+  const std::vector<std::string> pending = libsumo::Simulation::getPendingVehicles();
+  for (const auto& id : pending) {
+    if (id.rfind(kTrafficPrefix, 0) == 0) libsumo::Vehicle::remove(id);
+  }
+  extendRoutes(t, on_road);
+  std::unordered_set<std::string> live(on_road.begin(), on_road.end());
+  for (auto it = g_state.looks.begin(); it != g_state.looks.end();) {
+    it = live.count(it->first) ? std::next(it) : g_state.looks.erase(it);
+  }
+  const long long present =
+      static_cast<long long>(on_road.size()) - static_cast<long long>(live.count(kEgoId));
+  const long long missing = t.target - present;
+  if (missing <= 0) return 0;
+  Eigen::Vector2d ego_xy;
+  const bool have_ego = live.count(kEgoId) > 0;
+  if (have_ego) {
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(kEgoId);
+    ego_xy = Eigen::Vector2d(p.x, p.y);
+  }
+  const double clearance = t.fill_rounds_left > 0 ? kInitialEgoClearanceM : kTopUpEgoClearanceM;
+  long long added = 0;
+  for (long long attempt = 0; attempt < 8 * missing + 16 && added < missing; ++attempt) {
+    added += addRandomVehicle(t, have_ego ? &ego_xy : nullptr, clearance) ? 1 : 0;
+  }
+  return missing;
+}
+
 }  // namespace
 
 SumoSession::SumoSession(const SumoOptions& options) {
@@ -311,6 +601,7 @@ SumoSession::SumoSession(const SumoOptions& options) {
     if (!captured.empty()) std::cerr << captured << std::flush;  // nothing is lost on success
     g_state = SessionState{};
     g_state.net_file = options.net_file;
+    g_state.sumo_seed = options.seed;
   } catch (...) {
     g_session_live.store(false);
     throw;
@@ -433,8 +724,27 @@ void SumoSession::stepTo(double t_s) {
     if (!captured.empty()) std::cerr << captured << std::flush;
   }
   guarded(what, [&] {
-    if (target_ms > libsumo::Simulation::getCurrentTime()) {
-      libsumo::Simulation::step(static_cast<double>(target_ms) / 1000.0);
+    TrafficState& traffic = g_state.traffic;
+    for (;;) {
+      const long long now = libsumo::Simulation::getCurrentTime();
+      if (now >= target_ms) break;
+      long long until = target_ms;
+      if (traffic.enabled) {
+        // Top-ups happen at fixed SUMO times (whole seconds, and the first step after
+        // addTraffic), however the caller slices time: same seed, same traffic.
+        if (now >= traffic.next_check_ms) {
+          const long long missing = topUpTraffic(traffic);
+          if (missing > 0 && traffic.fill_rounds_left > 0) {
+            --traffic.fill_rounds_left;
+            traffic.next_check_ms = now + 1;  // i.e. after the next SUMO step
+          } else {
+            traffic.fill_rounds_left = 0;
+            traffic.next_check_ms = (now / kTopUpPeriodMs + 1) * kTopUpPeriodMs;
+          }
+        }
+        until = std::min(until, traffic.next_check_ms);
+      }
+      libsumo::Simulation::step(static_cast<double>(until) / 1000.0);
     }
   });
 }
@@ -470,6 +780,90 @@ VehiclePose SumoSession::egoPose() const {
     pose.lane_index = pose.lane_id.empty() ? -1 : libsumo::Vehicle::getLaneIndex(kEgoId);
     pose.lateral_offset_m = libsumo::Vehicle::getLateralLanePosition(kEgoId);
     return pose;
+  });
+}
+
+void SumoSession::addTraffic(const TrafficSpec& spec, std::uint32_t seed) {
+  requireSession();
+  if (!std::isfinite(spec.vehicles_per_km) || spec.vehicles_per_km < 0) {
+    throw SumoError("addTraffic: vehicles_per_km must be >= 0, got " +
+                    number(spec.vehicles_per_km));
+  }
+  const auto fraction = [](double f) { return std::isfinite(f) && f >= 0 && f <= 1; };
+  if (!fraction(spec.truck_fraction)) {
+    throw SumoError("addTraffic: truck_fraction must be within [0, 1], got " +
+                    number(spec.truck_fraction));
+  }
+  if (!fraction(spec.red_fraction)) {
+    throw SumoError("addTraffic: red_fraction must be within [0, 1], got " +
+                    number(spec.red_fraction));
+  }
+  if (g_state.traffic.enabled) throw SumoError("addTraffic: traffic was already added");
+  if (spec.vehicles_per_km == 0) return;
+  TrafficState t;
+  t.spec = spec;
+  t.seed = seed;
+  t.rng.seed(seed);
+  guarded("addTraffic", [&] {
+    std::vector<std::string> edge_ids;
+    for (const auto& id : libsumo::Edge::getIDList()) {
+      if (!isInternal(id)) edge_ids.push_back(id);
+    }
+    std::sort(edge_ids.begin(), edge_ids.end());  // independent of SUMO's listing order
+    for (const auto& id : edge_ids) {
+      const int lanes = libsumo::Edge::getLaneNumber(id);
+      double car_lanes_m = 0;
+      double shortest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < lanes; ++k) {
+        const std::string lane = id + "_" + std::to_string(k);
+        if (!allowsClass(libsumo::Lane::getAllowed(lane), "passenger")) continue;
+        const double len = libsumo::Lane::getLength(lane);
+        car_lanes_m += len;
+        shortest = std::min(shortest, len);
+      }
+      if (car_lanes_m <= 0) continue;
+      t.lane_length_m += car_lanes_m;
+      OriginEdge e;
+      e.id = id;
+      e.length_m = shortest;
+      e.cum_weight_m = t.lane_length_m;
+      t.edges.push_back(std::move(e));
+    }
+    t.target = std::llround(spec.vehicles_per_km * t.lane_length_m / 1000.0);
+    if (t.edges.size() < 2) t.target = 0;  // no origin/destination pairs
+    defineType(kCarType, "passenger", 4.5, 1.8, 1.5, 2.6, 4.5, 50.0);
+    defineType(kTruckType, "truck", 10.0, 2.5, 3.2, 1.3, 4.0, 25.0);
+  });
+  t.next_check_ms = guarded("addTraffic", [] { return libsumo::Simulation::getCurrentTime(); });
+  t.enabled = true;
+  g_state.traffic = std::move(t);
+}
+
+std::vector<VehicleState> SumoSession::vehicles() const {
+  requireSession();
+  return guarded("vehicles", [] {
+    const std::vector<std::string> ids = libsumo::Vehicle::getIDList();
+    std::vector<VehicleState> out;
+    out.reserve(ids.size());
+    for (const auto& id : ids) {
+      if (id == kEgoId) continue;
+      const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition3D(id);
+      if (!std::isfinite(p.x) || p.x == libsumo::INVALID_DOUBLE_VALUE) continue;  // teleporting
+      auto it = g_state.looks.find(id);
+      if (it == g_state.looks.end()) it = g_state.looks.emplace(id, lookFromType(id)).first;
+      const TrafficLook& look = it->second;
+      VehicleState v;
+      v.id = id;
+      v.truck = look.truck;
+      v.front_m = toVector(p);
+      v.heading_rad = normaliseAngle((90.0 - libsumo::Vehicle::getAngle(id)) * kPi / 180.0);
+      v.length_m = look.length_m;
+      v.width_m = look.width_m;
+      v.height_m = look.height_m;
+      v.colour = look.colour;
+      out.push_back(std::move(v));
+    }
+    return out;
   });
 }
 
