@@ -1,5 +1,9 @@
 # The default scenario: 30 s on a straight two-way road (one 3.5 m lane per direction, 2000 m),
 # clear day, standard white markings. Format: README.md, "Scenario format".
+# What it is for: the baseline every other scenario is compared with. Lane detection on the
+# easiest road must stay near perfect (expect 0.95). Signs of all four families stand along it,
+# placed by hand and scattered; the roadside scenery is kept low and set back so that its
+# shadows (day sun from the south-east) stay off the carriageway.
 name: straight_day
 seed: 42
 duration_s: 30
@@ -14,6 +18,21 @@ ego:
   depart_lane: 0
 lighting: day
 markings: standard
+# The ego drives from 20 m to about 437 m along E0; these stand in that stretch.
+signs:
+  - {class: speed_limit_50, edge: E0, pos_m: 90}
+  - {class: bend_left, edge: E0, pos_m: 170, face_size_m: 0.9}
+  - {class: parking, edge: E0, pos_m: 250, side: left}
+  - {class: stop, edge: E0, pos_m: 330}
+  - {class: speed_limit_50, edge: "-E0", pos_m: 1650}  # for oncoming traffic: seen edge-on
+scatter:
+  spacing_m: 90
+  left_fraction: 0.2
+scenery:
+  building_density: 0.3
+  tree_density: 0.25
+  building_height_m: [6, 12]
+  building_setback_m: [6, 12]
 # Regression thresholds on metrics.json values; `ades run` exits 3 when one fails.
 expect:
   lanes.mht.recall: {min: 0.95}

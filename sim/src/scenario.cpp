@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "ades/sim/sign_catalog.hpp"
+
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +11,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 namespace ades::sim {
 
@@ -222,23 +225,45 @@ bool isOptionChar(char c) {
   return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '-';
 }
 
-const std::vector<std::string> kTopKeys = {"name",   "seed",     "duration_s", "network", "ego",
-                                           "camera", "lighting", "markings",   "sumo",    "expect"};
+const std::vector<std::string> kTopKeys = {
+    "name",  "seed",    "duration_s", "network", "ego",     "camera", "lighting", "markings",
+    "signs", "scatter", "traffic",    "scenery", "tunnels", "sensor", "sumo",     "expect"};
 const std::vector<std::string> kExpectKeys = {"min", "max"};
-const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate"};
+const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate", "osm"};
 const std::vector<std::string> kNetgenerateKeys = {"type", "options"};
 const std::vector<std::string> kNetgenerateTypes = {"grid", "spider", "rand"};
 const std::vector<std::string> kEgoKeys = {"route", "depart_speed_mps", "max_speed_mps",
                                            "depart_pos_m", "depart_lane"};
-const std::vector<std::string> kCameraKeys = {"resolution", "hfov_deg",         "mount_height_m",
-                                              "pitch_deg",  "forward_offset_m", "lateral_offset_m"};
-const std::vector<std::string> kLightingKeys = {
-    "preset",  "sun_elevation_deg", "sun_azimuth_deg", "sun_intensity",
-    "ambient", "exposure",          "fog_density",     "rain"};
+const std::vector<std::string> kCameraKeys = {
+    "resolution", "hfov_deg", "mount_height_m", "pitch_deg", "forward_offset_m", "lateral_offset_m",
+    "k1",         "k2"};
+const std::vector<std::string> kLightingKeys = {"preset",          "sun_elevation_deg",
+                                                "sun_azimuth_deg", "sun_intensity",
+                                                "ambient",         "exposure",
+                                                "fog_density",     "rain",
+                                                "shadows",         "headlight_intensity",
+                                                "lamp_intensity",  "retroreflection"};
 const std::vector<std::string> kMarkingKeys = {"preset", "line_width_m", "dash_length_m",
                                                "gap_length_m", "centre_dashed"};
+const std::vector<std::string> kSignKeys = {
+    "class",          "edge",    "pos_m",       "side", "lateral_offset_m",
+    "mount_height_m", "yaw_deg", "face_size_m", "fade", "tilt_deg"};
+const std::vector<std::string> kSides = {"right", "left"};
+const std::vector<std::string> kScatterKeys = {"enabled", "spacing_m", "mix", "face_size_m",
+                                               "left_fraction"};
+const std::vector<std::string> kTrafficKeys = {"vehicles_per_km", "truck_fraction", "red_fraction"};
+const std::vector<std::string> kSceneryKeys = {
+    "enabled",        "building_density", "tree_density",      "sidewalks",         "street_lamps",
+    "lamp_spacing_m", "building_colours", "building_height_m", "building_setback_m"};
+const std::vector<std::string> kTunnelKeys = {"edge", "start_m", "end_m"};
+const std::vector<std::string> kSensorKeys = {"noise_sigma",         "shot_noise",  "gain",
+                                              "exposure_time_s",     "vignetting",  "auto_exposure",
+                                              "auto_exposure_tau_s", "jpeg_quality"};
 const std::vector<std::string> kSumoKeys = {"step_length_s"};
-const char* const kNetworkForms = "nodes + edges, net, netgenerate";
+const char* const kNetworkForms = "nodes + edges, net, netgenerate, osm";
+/// Sign faces, m: 0.6, 0.7 and 0.9 are the Turkish standard sizes; anything in between and a
+/// little beyond is accepted for sweeps.
+const Range kFaceSize{0.3, 1.5};
 
 NetworkSpec readNetwork(const Reader& rd, const Entry& e) {
   const Reporter& rep = rd.reporter();
@@ -268,7 +293,10 @@ NetworkSpec readNetwork(const Reader& rd, const Entry& e) {
     rep.failAt(e.value, e.path, std::string("expected exactly one of: ") + kNetworkForms);
 
   NetworkSpec net;
-  if (form == "net") {
+  if (form == "osm") {
+    net.kind = NetworkSpec::Kind::kOsm;
+    net.osm_file = rd.file(m.require("osm"));
+  } else if (form == "net") {
     net.kind = NetworkSpec::Kind::kNetFile;
     net.net_file = rd.file(m.require("net"));
   } else if (form == "nodes + edges") {
@@ -364,6 +392,8 @@ CameraParams readCamera(const Reader& rd, const Entry& e) {
   if (auto v = m.get("pitch_deg")) cam.pitch_deg = rd.number(*v, Range{-30.0, 30.0});
   if (auto v = m.get("forward_offset_m")) cam.forward_offset_m = rd.number(*v, Range{-10.0, 5.0});
   if (auto v = m.get("lateral_offset_m")) cam.lateral_offset_m = rd.number(*v, Range{-3.0, 3.0});
+  if (auto v = m.get("k1")) cam.k1 = rd.number(*v, Range{-1.0, 1.0});
+  if (auto v = m.get("k2")) cam.k2 = rd.number(*v, Range{-1.0, 1.0});
   return cam;
 }
 
@@ -398,6 +428,10 @@ Lighting readLighting(const Reader& rd, const Entry& e) {
   if (auto v = m.get("exposure")) l.exposure = rd.number(*v, level);
   if (auto v = m.get("fog_density")) l.fog_density = rd.number(*v, Range{0.0, 1.0});
   if (auto v = m.get("rain")) l.rain = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("shadows")) l.shadows = rd.boolean(*v);
+  if (auto v = m.get("headlight_intensity")) l.headlight_intensity = rd.number(*v, level);
+  if (auto v = m.get("lamp_intensity")) l.lamp_intensity = rd.number(*v, level);
+  if (auto v = m.get("retroreflection")) l.retroreflection = rd.number(*v, level);
   return l;
 }
 
@@ -418,6 +452,208 @@ MarkingStyle readMarkings(const Reader& rd, const Entry& e) {
   if (auto v = m.get("gap_length_m")) s.gap_length_m = rd.number(*v, Range{0.0, 50.0, true, false});
   if (auto v = m.get("centre_dashed")) s.centre_dashed = rd.boolean(*v);
   return s;
+}
+
+/// The items of a list value, each with its path "<list>[i]".
+std::vector<Entry> listItems(const Reader& rd, const Entry& e, const std::string& expected) {
+  if (!e.value.IsSequence()) rd.reporter().failValue(e, "expected " + expected);
+  std::vector<Entry> items;
+  for (auto it = e.value.begin(); it != e.value.end(); ++it) {
+    items.push_back({e.key, *it, e.path + "[" + std::to_string(items.size()) + "]"});
+  }
+  return items;
+}
+
+/// "a, b, c, ..." of the first catalog keys, for error messages.
+std::string someSignKeys() {
+  std::vector<std::string> keys;
+  const auto& catalog = signCatalog();
+  for (size_t i = 0; i < catalog.size() && i < 8; ++i) keys.push_back(catalog[i].key);
+  return join(keys) + (catalog.size() > 8 ? ", ..." : "");
+}
+
+std::vector<std::string> familyNames() {
+  return {toString(SignFamily::kWarning), toString(SignFamily::kProhibition),
+          toString(SignFamily::kRegulatory), toString(SignFamily::kInformational)};
+}
+
+std::vector<SignPlacement> readSigns(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  std::vector<SignPlacement> out;
+  for (const Entry& item : listItems(rd, e, "a list of sign placements (maps)")) {
+    const MapView m = rd.map(item, kSignKeys);
+    SignPlacement p;
+    const YAML::Mark mark = item.value.Mark();
+    p.line = mark.line + 1;
+    p.column = mark.column + 1;
+    const Entry cls = m.require("class");
+    p.class_key = rd.string(cls, "a sign class key (" + someSignKeys() + ")");
+    if (findSignClass(p.class_key) == nullptr) {
+      rep.failValue(cls, "unknown sign class '" + p.class_key +
+                             "'; expected a catalog key such as: " + someSignKeys());
+    }
+    p.edge_id = rd.string(m.require("edge"), "an edge id (a non-empty string)");
+    p.pos_m = rd.number(m.require("pos_m"), Range{0.0, kInf});
+    if (auto v = m.get("side")) {
+      const std::string side = rd.string(*v, "right or left");
+      if (side != "right" && side != "left") {
+        rep.failValue(*v, "unknown side '" + side + "'; expected one of: " + join(kSides));
+      }
+      p.left_side = side == "left";
+    }
+    if (auto v = m.get("lateral_offset_m")) p.lateral_offset_m = rd.number(*v, Range{0.0, 10.0});
+    if (auto v = m.get("mount_height_m")) p.mount_height_m = rd.number(*v, Range{0.5, 6.0});
+    if (auto v = m.get("yaw_deg")) p.yaw_deg = rd.number(*v, Range{-90.0, 90.0});
+    if (auto v = m.get("face_size_m")) p.face_size_m = rd.number(*v, kFaceSize);
+    if (auto v = m.get("fade")) p.fade = rd.number(*v, Range{0.0, 1.0});
+    if (auto v = m.get("tilt_deg")) p.tilt_deg = rd.number(*v, Range{-45.0, 45.0});
+    out.push_back(p);
+  }
+  return out;
+}
+
+SignScatter readScatter(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  const MapView m = rd.map(e, kScatterKeys);
+  SignScatter s;
+  s.enabled = true;
+  if (auto v = m.get("enabled")) s.enabled = rd.boolean(*v);
+  if (auto v = m.get("spacing_m")) s.spacing_m = rd.number(*v, Range{10.0, kInf});
+  if (auto v = m.get("face_size_m")) s.face_size_m = rd.number(*v, kFaceSize);
+  if (auto v = m.get("left_fraction")) s.left_fraction = rd.number(*v, Range{0.0, 1.0});
+  const std::vector<std::string> families = familyNames();
+  if (auto mix = m.get("mix")) {
+    if (!mix->value.IsMap()) {
+      rep.failValue(*mix, "expected a map of sign families (" + join(families) +
+                              ") or class keys to weights >= 0");
+    }
+    bool any_positive = false;
+    for (const auto& kv : mix->value) {
+      const YAML::Node key = kv.first;
+      if (!key.IsScalar()) rep.failAt(key, mix->path + ".?", "expected a family or class key");
+      const std::string name = key.Scalar();
+      const Entry w{key, kv.second, mix->path + "." + name};
+      bool known = findSignClass(name) != nullptr;
+      for (const std::string& f : families) known = known || f == name;
+      if (!known) {
+        rep.failAt(key, w.path,
+                   "unknown sign family or class '" + name + "'; expected a family (" +
+                       join(families) + ") or a catalog key such as: " + someSignKeys());
+      }
+      for (const auto& prev : s.mix) {
+        if (prev.first == name) rep.failAt(key, w.path, "duplicate key '" + name + "'");
+      }
+      const double weight = rd.number(w, Range{0.0, kInf});
+      any_positive = any_positive || weight > 0.0;
+      s.mix.emplace_back(name, weight);
+    }
+    if (!any_positive) rep.failValue(*mix, "expected at least one weight > 0");
+  } else {
+    for (const std::string& f : families) s.mix.emplace_back(f, 1.0);
+  }
+  return s;
+}
+
+TrafficSpec readTraffic(const Reader& rd, const Entry& e) {
+  const MapView m = rd.map(e, kTrafficKeys);
+  TrafficSpec t;
+  if (auto v = m.get("vehicles_per_km")) t.vehicles_per_km = rd.number(*v, Range{0.0, 100.0});
+  if (auto v = m.get("truck_fraction")) t.truck_fraction = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("red_fraction")) t.red_fraction = rd.number(*v, Range{0.0, 1.0});
+  return t;
+}
+
+/// [min, max] with lo <= min <= max <= hi.
+std::pair<double, double> readInterval(const Reader& rd, const Entry& e, double lo, double hi) {
+  const std::string expected =
+      "expected [min, max] with " + formatNumber(lo) + " <= min <= max <= " + formatNumber(hi);
+  const YAML::Node& v = e.value;
+  double a = 0.0, b = 0.0;
+  const auto num = [](const YAML::Node& n, double& out) {
+    return n.IsScalar() && n.Tag() != "!" && YAML::convert<double>::decode(n, out) &&
+           std::isfinite(out);
+  };
+  if (!v.IsSequence() || v.size() != 2 || !num(v[0], a) || !num(v[1], b) || a < lo || b > hi ||
+      a > b) {
+    rd.reporter().failValue(e, expected);
+  }
+  return {a, b};
+}
+
+std::vector<Rgb> readColours(const Reader& rd, const Entry& e) {
+  const std::string expected = "[r, g, b] with each in [0, 1] (linear)";
+  std::vector<Rgb> out;
+  const std::vector<Entry> items = listItems(rd, e, "a non-empty list of " + expected);
+  if (items.empty()) rd.reporter().failValue(e, "expected a non-empty list of " + expected);
+  for (const Entry& item : items) {
+    const YAML::Node& v = item.value;
+    Rgb c{};
+    bool ok = v.IsSequence() && v.size() == 3;
+    for (size_t k = 0; ok && k < 3; ++k) {
+      double x = 0.0;
+      ok = v[k].IsScalar() && v[k].Tag() != "!" && YAML::convert<double>::decode(v[k], x) &&
+           x >= 0.0 && x <= 1.0;
+      c[k] = static_cast<float>(x);
+    }
+    if (!ok) rd.reporter().failValue(item, "expected " + expected);
+    out.push_back(c);
+  }
+  return out;
+}
+
+SceneryParams readScenery(const Reader& rd, const Entry& e) {
+  const MapView m = rd.map(e, kSceneryKeys);
+  SceneryParams p;
+  if (auto v = m.get("enabled")) p.enabled = rd.boolean(*v);
+  if (auto v = m.get("building_density")) p.building_density = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("tree_density")) p.tree_density = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("sidewalks")) p.sidewalks = rd.boolean(*v);
+  if (auto v = m.get("street_lamps")) p.street_lamps = rd.boolean(*v);
+  if (auto v = m.get("lamp_spacing_m")) p.lamp_spacing_m = rd.number(*v, Range{10.0, 200.0});
+  if (auto v = m.get("building_colours")) p.building_colours = readColours(rd, *v);
+  if (auto v = m.get("building_height_m")) {
+    std::tie(p.building_min_height_m, p.building_max_height_m) = readInterval(rd, *v, 3.0, 80.0);
+  }
+  if (auto v = m.get("building_setback_m")) {
+    std::tie(p.building_min_setback_m, p.building_max_setback_m) = readInterval(rd, *v, 0.5, 30.0);
+  }
+  return p;
+}
+
+std::vector<TunnelSpec> readTunnels(const Reader& rd, const Entry& e) {
+  std::vector<TunnelSpec> out;
+  for (const Entry& item : listItems(rd, e, "a list of tunnels (maps)")) {
+    const MapView m = rd.map(item, kTunnelKeys);
+    TunnelSpec t;
+    const YAML::Mark mark = item.value.Mark();
+    t.line = mark.line + 1;
+    t.column = mark.column + 1;
+    t.edge_id = rd.string(m.require("edge"), "an edge id (a non-empty string)");
+    t.start_m = rd.number(m.require("start_m"), Range{0.0, kInf});
+    const Entry end = m.require("end_m");
+    t.end_m = rd.number(end, Range{0.0, kInf});
+    if (t.end_m <= t.start_m) {
+      rd.reporter().failValue(end, "expected a number > start_m (" + formatNumber(t.start_m) + ")");
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+SensorParams readSensor(const Reader& rd, const Entry& e) {
+  const MapView m = rd.map(e, kSensorKeys);
+  SensorParams p;
+  if (auto v = m.get("noise_sigma")) p.noise_sigma = rd.number(*v, Range{0.0, 50.0});
+  if (auto v = m.get("shot_noise")) p.shot_noise = rd.number(*v, Range{0.0, 10.0});
+  if (auto v = m.get("gain")) p.gain = rd.number(*v, Range{0.1, 16.0});
+  if (auto v = m.get("exposure_time_s")) p.exposure_time_s = rd.number(*v, Range{0.0, 0.1});
+  if (auto v = m.get("vignetting")) p.vignetting = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("auto_exposure")) p.auto_exposure = rd.boolean(*v);
+  if (auto v = m.get("auto_exposure_tau_s")) {
+    p.auto_exposure_tau_s = rd.number(*v, Range{0.0, 10.0, true, false});
+  }
+  if (auto v = m.get("jpeg_quality")) p.jpeg_quality = static_cast<int>(rd.integer(*v, 0, 100));
+  return p;
 }
 
 bool isMetricPath(const std::string& s) {
@@ -487,6 +723,12 @@ Scenario readScenario(const Reporter& rep, const YAML::Node& root, const fs::pat
   if (auto l = m.get("lighting")) sc.lighting = readLighting(rd, *l);
   sc.markings = markingPreset("standard");
   if (auto k = m.get("markings")) sc.markings = readMarkings(rd, *k);
+  if (auto v = m.get("signs")) sc.signs = readSigns(rd, *v);
+  if (auto v = m.get("scatter")) sc.scatter = readScatter(rd, *v);
+  if (auto v = m.get("traffic")) sc.traffic = readTraffic(rd, *v);
+  if (auto v = m.get("scenery")) sc.scenery = readScenery(rd, *v);
+  if (auto v = m.get("tunnels")) sc.tunnels = readTunnels(rd, *v);
+  if (auto v = m.get("sensor")) sc.sensor = readSensor(rd, *v);
   if (auto s = m.get("sumo")) {
     const MapView sm = rd.map(*s, kSumoKeys);
     if (auto v = sm.get("step_length_s")) sc.sumo_step_s = rd.number(*v, Range{0.001, 1.0});

@@ -27,3 +27,6 @@ ades_add_test(test_traffic SOURCES test_traffic.cpp LIBS ades::sim)
 
 # Sign placement and scenery generation.
 ades_add_test(test_world_builder SOURCES test_world_builder.cpp LIBS ades::sim)
+
+# The sign catalog: ids, keys, codes, families and shapes, look-ups.
+ades_add_test(test_sign_catalog SOURCES test_sign_catalog.cpp LIBS ades::sim)

@@ -8,9 +8,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "ades/sim/sign_catalog.hpp"
 
 namespace ades::sim {
 namespace {
@@ -124,6 +127,95 @@ TEST(DefaultScenario, NetworkFilesDescribeTheStraightTwoWayRoad) {
   EXPECT_EQ(count, 2u);
 }
 
+TEST(DefaultScenario, StaysAStraightTwoWayRoadWithSignsAndScenery) {
+  const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
+  EXPECT_GE(sc.signs.size(), 4u);
+  EXPECT_TRUE(sc.scatter.enabled);
+  EXPECT_TRUE(sc.scenery.enabled);
+  EXPECT_TRUE(sc.tunnels.empty());
+  EXPECT_DOUBLE_EQ(sc.traffic.vehicles_per_km, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The scenario library (scenarios/*.yaml)
+
+std::vector<std::string> libraryScenarios() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(kScenarios)) {
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(ScenarioLibrary, HoldsTheAgreedScenariosWithinTheTimeBudget) {
+  const std::vector<std::string> expected = {
+      "curve_day", "dusk",        "fog",          "night",        "osm_town", "overcast",
+      "rain",      "red_clutter", "shadows_noon", "straight_day", "tunnel",   "urban_grid_traffic"};
+  EXPECT_EQ(libraryScenarios(), expected);
+  // The suite drives every scenario fully, at 29.97 frames/s and 5-10 ms a frame: keep the
+  // library to about 5 min of driving.
+  double total_s = 0.0;
+  for (const std::string& name : libraryScenarios()) {
+    total_s += loadScenario(kScenarios + "/" + name + ".yaml").duration_s;
+  }
+  EXPECT_LE(total_s, 330.0);
+}
+
+class LibraryFile : public testing::TestWithParam<std::string> {};
+
+TEST_P(LibraryFile, LoadsAndStatesItsPurposeSignsAndThresholds) {
+  const std::string path = kScenarios + "/" + GetParam() + ".yaml";
+  const Scenario sc = loadScenario(path);
+  EXPECT_EQ(sc.name, GetParam());
+  EXPECT_GE(sc.duration_s, 20.0);
+  EXPECT_LE(sc.duration_s, 30.0);
+  // A comment at the top says what the scenario is for.
+  const std::string text = readText(path);
+  EXPECT_EQ(text.rfind("# ", 0), 0u);
+  EXPECT_NE(text.find("What it is for"), std::string::npos);
+  // Lane thresholds only, for now.
+  ASSERT_FALSE(sc.expectations.empty());
+  for (const Expectation& x : sc.expectations) {
+    EXPECT_EQ(x.metric.rfind("lanes.mht.", 0), 0u) << x.metric;
+    EXPECT_GE(x.min, 0.0) << x.metric;
+    EXPECT_LE(x.min, 1.0) << x.metric;
+  }
+  // Signs of all four families: placed explicitly, or in the scatter's mix.
+  std::set<SignFamily> families;
+  for (const SignPlacement& p : sc.signs) {
+    const SignClass* c = findSignClass(p.class_key);
+    ASSERT_NE(c, nullptr) << p.class_key;
+    families.insert(c->family);
+  }
+  if (sc.scatter.enabled) {
+    for (const auto& [key, weight] : sc.scatter.mix) {
+      if (weight <= 0.0) continue;
+      if (const SignClass* c = findSignClass(key)) families.insert(c->family);
+      for (const SignFamily f : {SignFamily::kWarning, SignFamily::kProhibition,
+                                 SignFamily::kRegulatory, SignFamily::kInformational}) {
+        if (key == toString(f)) families.insert(f);
+      }
+    }
+  }
+  EXPECT_EQ(families.size(), 4u);
+  // Explicit signs stand ahead of the ego, on its route, within what it drives.
+  const double reach = sc.ego.depart_pos_m + sc.ego.max_speed_mps * sc.duration_s;
+  for (const SignPlacement& p : sc.signs) {
+    const bool on_route =
+        std::find(sc.ego.route.begin(), sc.ego.route.end(), p.edge_id) != sc.ego.route.end();
+    if (on_route && p.edge_id == sc.ego.route.front()) {
+      EXPECT_GT(p.pos_m, sc.ego.depart_pos_m) << p.class_key << " at line " << p.line;
+      EXPECT_LT(p.pos_m, reach) << p.class_key << " at line " << p.line;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, LibraryFile, testing::ValuesIn(libraryScenarios()),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
+
 // ---------------------------------------------------------------------------------------------
 // Good files: every key, the other network forms, defaults and overrides
 
@@ -151,6 +243,8 @@ TEST(LoadScenario, EveryKeyGiven) {
   EXPECT_DOUBLE_EQ(sc.camera.pitch_deg, -2.5);
   EXPECT_DOUBLE_EQ(sc.camera.forward_offset_m, -2.0);
   EXPECT_DOUBLE_EQ(sc.camera.lateral_offset_m, 0.4);
+  EXPECT_DOUBLE_EQ(sc.camera.k1, -0.12);
+  EXPECT_DOUBLE_EQ(sc.camera.k2, 0.03);
 
   // dusk, with three fields overridden; the rest stay dusk's.
   const Lighting dusk = lightingPreset("dusk");
@@ -161,6 +255,11 @@ TEST(LoadScenario, EveryKeyGiven) {
   EXPECT_DOUBLE_EQ(sc.lighting.sun_elevation_deg, dusk.sun_elevation_deg);
   EXPECT_DOUBLE_EQ(sc.lighting.exposure, dusk.exposure);
   EXPECT_TRUE(sameRgb(sc.lighting.sun_colour, dusk.sun_colour));
+  ASSERT_TRUE(dusk.shadows);  // so that false below is the file's
+  EXPECT_FALSE(sc.lighting.shadows);
+  EXPECT_DOUBLE_EQ(sc.lighting.headlight_intensity, 0.8);
+  EXPECT_DOUBLE_EQ(sc.lighting.lamp_intensity, 1.5);
+  EXPECT_DOUBLE_EQ(sc.lighting.retroreflection, 2.0);
 
   const MarkingStyle yellow = markingPreset("yellow_centre");
   EXPECT_EQ(sc.markings.preset, "yellow_centre");
@@ -169,6 +268,83 @@ TEST(LoadScenario, EveryKeyGiven) {
   EXPECT_DOUBLE_EQ(sc.markings.gap_length_m, 8.0);
   EXPECT_TRUE(sc.markings.centre_dashed);
   EXPECT_TRUE(sameRgb(sc.markings.centre_colour, yellow.centre_colour));
+
+  ASSERT_EQ(sc.signs.size(), 2u);
+  const SignPlacement& s0 = sc.signs[0];
+  EXPECT_EQ(s0.class_key, "speed_limit_50");
+  EXPECT_EQ(s0.edge_id, "E0");
+  EXPECT_DOUBLE_EQ(s0.pos_m, 40.0);
+  EXPECT_TRUE(s0.left_side);
+  EXPECT_DOUBLE_EQ(s0.lateral_offset_m, 1.2);
+  EXPECT_DOUBLE_EQ(s0.mount_height_m, 2.5);
+  EXPECT_DOUBLE_EQ(s0.yaw_deg, -10.0);
+  EXPECT_DOUBLE_EQ(s0.face_size_m, 0.9);
+  EXPECT_DOUBLE_EQ(s0.fade, 0.3);
+  EXPECT_DOUBLE_EQ(s0.tilt_deg, 5.0);
+  EXPECT_EQ(s0.line, 38);  // the item's first key
+  EXPECT_EQ(s0.column, 5);
+  // The flow-map item takes the SignPlacement defaults.
+  const SignPlacement& s1 = sc.signs[1];
+  const SignPlacement def_sign;
+  EXPECT_EQ(s1.edge_id, "-E0");
+  EXPECT_DOUBLE_EQ(s1.pos_m, 10.0);
+  EXPECT_FALSE(s1.left_side);
+  EXPECT_DOUBLE_EQ(s1.lateral_offset_m, def_sign.lateral_offset_m);
+  EXPECT_DOUBLE_EQ(s1.mount_height_m, def_sign.mount_height_m);
+  EXPECT_DOUBLE_EQ(s1.face_size_m, def_sign.face_size_m);
+  EXPECT_EQ(s1.line, 48);
+  EXPECT_EQ(s1.column, 5);
+
+  EXPECT_TRUE(sc.scatter.enabled);
+  EXPECT_DOUBLE_EQ(sc.scatter.spacing_m, 45.0);
+  const std::vector<std::pair<std::string, double>> mix = {
+      {"warning", 2.0}, {"speed_limit_50", 0.5}, {"informational", 0.0}};
+  EXPECT_EQ(sc.scatter.mix, mix);
+  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m, 0.6);
+  EXPECT_DOUBLE_EQ(sc.scatter.left_fraction, 0.25);
+
+  EXPECT_DOUBLE_EQ(sc.traffic.vehicles_per_km, 12.0);
+  EXPECT_DOUBLE_EQ(sc.traffic.truck_fraction, 0.2);
+  EXPECT_DOUBLE_EQ(sc.traffic.red_fraction, 0.5);
+
+  EXPECT_FALSE(sc.scenery.enabled);
+  EXPECT_DOUBLE_EQ(sc.scenery.building_density, 0.8);
+  EXPECT_DOUBLE_EQ(sc.scenery.tree_density, 0.1);
+  EXPECT_FALSE(sc.scenery.sidewalks);
+  EXPECT_FALSE(sc.scenery.street_lamps);
+  EXPECT_DOUBLE_EQ(sc.scenery.lamp_spacing_m, 50.0);
+  ASSERT_EQ(sc.scenery.building_colours.size(), 2u);
+  EXPECT_TRUE(sameRgb(sc.scenery.building_colours[0], Rgb{0.7f, 0.1f, 0.1f}));
+  EXPECT_TRUE(sameRgb(sc.scenery.building_colours[1], Rgb{0.5f, 0.5f, 0.5f}));
+  EXPECT_DOUBLE_EQ(sc.scenery.building_min_height_m, 10.0);
+  EXPECT_DOUBLE_EQ(sc.scenery.building_max_height_m, 40.0);
+  EXPECT_DOUBLE_EQ(sc.scenery.building_min_setback_m, 1.0);
+  EXPECT_DOUBLE_EQ(sc.scenery.building_max_setback_m, 3.0);
+
+  ASSERT_EQ(sc.tunnels.size(), 1u);
+  EXPECT_EQ(sc.tunnels[0].edge_id, "E0");
+  EXPECT_DOUBLE_EQ(sc.tunnels[0].start_m, 20.0);
+  EXPECT_DOUBLE_EQ(sc.tunnels[0].end_m, 60.0);
+  EXPECT_EQ(sc.tunnels[0].line, 70);
+  EXPECT_EQ(sc.tunnels[0].column, 5);
+
+  EXPECT_DOUBLE_EQ(sc.sensor.noise_sigma, 3.0);
+  EXPECT_DOUBLE_EQ(sc.sensor.shot_noise, 0.5);
+  EXPECT_DOUBLE_EQ(sc.sensor.gain, 2.0);
+  EXPECT_DOUBLE_EQ(sc.sensor.exposure_time_s, 0.01);
+  EXPECT_DOUBLE_EQ(sc.sensor.vignetting, 0.3);
+  EXPECT_TRUE(sc.sensor.auto_exposure);
+  EXPECT_DOUBLE_EQ(sc.sensor.auto_exposure_tau_s, 1.5);
+  EXPECT_EQ(sc.sensor.jpeg_quality, 80);
+}
+
+TEST(LoadScenario, OsmNetworkForm) {
+  const Scenario sc = loadScenario(good("osm"));
+  ASSERT_EQ(sc.network.kind, NetworkSpec::Kind::kOsm);
+  EXPECT_EQ(sc.network.osm_file, kData + "/networks/tiny.osm");
+  EXPECT_TRUE(sc.network.node_file.empty());
+  EXPECT_TRUE(sc.network.net_file.empty());
+  EXPECT_EQ(sc.ego.route, std::vector<std::string>{"10"});
 }
 
 TEST(LoadScenario, NetgenerateKeepsOptionsInFileOrder) {
@@ -209,6 +385,60 @@ TEST(LoadScenario, OptionalKeysTakeTheirDefaults) {
   EXPECT_DOUBLE_EQ(sc.lighting.sun_intensity, lightingPreset("day").sun_intensity);
   EXPECT_EQ(sc.markings.preset, "standard");
   EXPECT_DOUBLE_EQ(sc.sumo_step_s, 0.001);
+  EXPECT_DOUBLE_EQ(sc.camera.k1, 0.0);
+  EXPECT_DOUBLE_EQ(sc.camera.k2, 0.0);
+
+  // No signs, no scatter, no tunnels, no traffic; scenery on with the header defaults; a clean
+  // sensor.
+  EXPECT_TRUE(sc.signs.empty());
+  EXPECT_FALSE(sc.scatter.enabled);
+  EXPECT_TRUE(sc.tunnels.empty());
+  EXPECT_DOUBLE_EQ(sc.traffic.vehicles_per_km, 0.0);
+  const SceneryParams scenery;
+  EXPECT_TRUE(sc.scenery.enabled);
+  EXPECT_DOUBLE_EQ(sc.scenery.building_density, scenery.building_density);
+  EXPECT_DOUBLE_EQ(sc.scenery.lamp_spacing_m, scenery.lamp_spacing_m);
+  EXPECT_TRUE(sc.scenery.building_colours.empty());
+  EXPECT_DOUBLE_EQ(sc.scenery.building_min_setback_m, 4.0);
+  EXPECT_DOUBLE_EQ(sc.scenery.building_max_height_m, 30.0);
+  EXPECT_DOUBLE_EQ(sc.sensor.noise_sigma, 0.0);
+  EXPECT_DOUBLE_EQ(sc.sensor.gain, 1.0);
+  EXPECT_FALSE(sc.sensor.auto_exposure);
+  EXPECT_EQ(sc.sensor.jpeg_quality, 0);
+}
+
+TEST(LoadScenario, ScatterWithoutMixWeighsTheFourFamiliesEqually) {
+  const std::string path =
+      writeTemp("scatter_default.yaml", "name: s\nseed: 1\nduration_s: 5\nnetwork: {net: " + kData +
+                                            "/networks/tiny.net.xml}\nego: {route: [E0]}\n"
+                                            "scatter: {spacing_m: 30}\n");
+  const Scenario sc = loadScenario(path);
+  EXPECT_TRUE(sc.scatter.enabled);
+  EXPECT_DOUBLE_EQ(sc.scatter.spacing_m, 30.0);
+  const std::vector<std::pair<std::string, double>> mix = {
+      {"warning", 1.0}, {"prohibition", 1.0}, {"regulatory", 1.0}, {"informational", 1.0}};
+  EXPECT_EQ(sc.scatter.mix, mix);
+  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m, 0.7);
+  EXPECT_DOUBLE_EQ(sc.scatter.left_fraction, 0.0);
+}
+
+TEST(LoadScenario, ScatterCanBeSwitchedOff) {
+  const std::string path =
+      writeTemp("scatter_off.yaml", "name: s\nseed: 1\nduration_s: 5\nnetwork: {net: " + kData +
+                                        "/networks/tiny.net.xml}\nego: {route: [E0]}\n"
+                                        "scatter: {enabled: false, spacing_m: 30}\n");
+  EXPECT_FALSE(loadScenario(path).scatter.enabled);
+}
+
+TEST(LoadScenario, LightingPresetNamesEveryNewPreset) {
+  for (const std::string name : {"sunny", "night", "fog", "rain"}) {
+    const std::string path = writeTemp(
+        "preset.yaml", "name: p\nseed: 1\nduration_s: 5\nnetwork: {net: " + kData +
+                           "/networks/tiny.net.xml}\nego: {route: [E0]}\nlighting: " + name + "\n");
+    const Scenario sc = loadScenario(path);
+    EXPECT_EQ(sc.lighting.preset, name);
+    EXPECT_DOUBLE_EQ(sc.lighting.ambient, lightingPreset(name).ambient);
+  }
 }
 
 TEST(LoadScenario, MapWithoutPresetOverridesDayAndStandard) {
@@ -260,6 +490,62 @@ TEST(LoadScenario, BoundariesOfClosedRangesAreAccepted) {
   EXPECT_DOUBLE_EQ(sc.sumo_step_s, 1.0);
 }
 
+TEST(LoadScenario, BoundariesOfTheNewRangesAreAccepted) {
+  const std::string head = "name: b\nseed: 0\nduration_s: 10\nnetwork: {net: " + kData +
+                           "/networks/tiny.net.xml}\nego: {route: [E0]}\n";
+  const std::string lo = writeTemp(
+      "bounds_lo.yaml",
+      head +
+          "camera: {k1: -1, k2: -1}\n"
+          "lighting: {headlight_intensity: 0, lamp_intensity: 0, retroreflection: 0}\n"
+          "signs:\n  - {class: speed_limit_50, edge: E0, pos_m: 0, lateral_offset_m: 0,"
+          " mount_height_m: 0.5, yaw_deg: -90, face_size_m: 0.3, fade: 0, tilt_deg: -45}\n"
+          "scatter: {spacing_m: 10, face_size_m: 0.3, left_fraction: 0, mix: {warning: 0.001}}\n"
+          "traffic: {vehicles_per_km: 0, truck_fraction: 0, red_fraction: 0}\n"
+          "scenery: {building_density: 0, tree_density: 0, lamp_spacing_m: 10,"
+          " building_height_m: [3, 3], building_setback_m: [0.5, 0.5]}\n"
+          "tunnels: [{edge: E0, start_m: 0, end_m: 0.001}]\n"
+          "sensor: {noise_sigma: 0, shot_noise: 0, gain: 0.1, exposure_time_s: 0, vignetting: 0,"
+          " auto_exposure_tau_s: 0.001, jpeg_quality: 0}\n");
+  const Scenario a = loadScenario(lo);
+  EXPECT_DOUBLE_EQ(a.camera.k1, -1.0);
+  EXPECT_DOUBLE_EQ(a.signs.at(0).mount_height_m, 0.5);
+  EXPECT_DOUBLE_EQ(a.signs.at(0).face_size_m, 0.3);
+  EXPECT_DOUBLE_EQ(a.signs.at(0).yaw_deg, -90.0);
+  EXPECT_DOUBLE_EQ(a.scatter.spacing_m, 10.0);
+  EXPECT_DOUBLE_EQ(a.scenery.lamp_spacing_m, 10.0);
+  EXPECT_DOUBLE_EQ(a.scenery.building_min_height_m, 3.0);
+  EXPECT_DOUBLE_EQ(a.sensor.gain, 0.1);
+  EXPECT_DOUBLE_EQ(a.tunnels.at(0).end_m, 0.001);
+
+  const std::string hi = writeTemp(
+      "bounds_hi.yaml",
+      head +
+          "camera: {k1: 1, k2: 1}\n"
+          "lighting: {headlight_intensity: 10, lamp_intensity: 10, retroreflection: 10,"
+          " shadows: true}\n"
+          "signs:\n  - {class: speed_limit_50, edge: E0, pos_m: 1e6, side: right,"
+          " lateral_offset_m: 10, mount_height_m: 6, yaw_deg: 90, face_size_m: 1.5, fade: 1,"
+          " tilt_deg: 45}\n"
+          "scatter: {left_fraction: 1, face_size_m: 1.5}\n"
+          "traffic: {vehicles_per_km: 100, truck_fraction: 1, red_fraction: 1}\n"
+          "scenery: {enabled: true, building_density: 1, tree_density: 1, lamp_spacing_m: 200,"
+          " building_height_m: [80, 80], building_setback_m: [30, 30]}\n"
+          "sensor: {noise_sigma: 50, shot_noise: 10, gain: 16, exposure_time_s: 0.1,"
+          " vignetting: 1, auto_exposure: true, auto_exposure_tau_s: 10, jpeg_quality: 100}\n");
+  const Scenario b = loadScenario(hi);
+  EXPECT_DOUBLE_EQ(b.camera.k2, 1.0);
+  EXPECT_DOUBLE_EQ(b.lighting.retroreflection, 10.0);
+  EXPECT_DOUBLE_EQ(b.signs.at(0).lateral_offset_m, 10.0);
+  EXPECT_DOUBLE_EQ(b.signs.at(0).tilt_deg, 45.0);
+  EXPECT_DOUBLE_EQ(b.signs.at(0).fade, 1.0);
+  EXPECT_DOUBLE_EQ(b.traffic.vehicles_per_km, 100.0);
+  EXPECT_DOUBLE_EQ(b.scenery.building_max_height_m, 80.0);
+  EXPECT_DOUBLE_EQ(b.scenery.building_max_setback_m, 30.0);
+  EXPECT_DOUBLE_EQ(b.sensor.exposure_time_s, 0.1);
+  EXPECT_EQ(b.sensor.jpeg_quality, 100);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Errors
 
@@ -278,7 +564,8 @@ TEST(ScenarioErrorTest, FullMessageOfAnUnknownKey) {
   EXPECT_EQ(std::string(e.what()),
             path +
                 ":4:1: colour: unknown key 'colour'; expected one of: name, seed, duration_s, "
-                "network, ego, camera, lighting, markings, sumo, expect");
+                "network, ego, camera, lighting, markings, signs, scatter, traffic, scenery, "
+                "tunnels, sensor, sumo, expect");
   EXPECT_EQ(e.file(), path);
 }
 
@@ -371,7 +658,8 @@ const std::vector<BadCase> kBadCases = {
     // Files and presets.
     {"missing_file", 5, 10, "network.nodes", "file not found: @DATA@/networks/nope.nod.xml"},
     {"bad_preset_lighting", 9, 11, "lighting",
-     "unknown lighting preset 'midnight'; expected one of: day, overcast, dusk"},
+     "unknown lighting preset 'midnight'; expected one of: day, sunny, overcast, dusk, night, "
+     "fog, rain"},
     {"bad_preset_markings", 10, 11, "markings.preset",
      "unknown markings preset 'zebra'; expected one of: standard, yellow_centre, dashed_centre"},
     {"netgenerate_bad_type", 5, 23, "network.netgenerate.type",
@@ -380,7 +668,10 @@ const std::vector<BadCase> kBadCases = {
     {"two_network_forms", 7, 3, "network.net",
      "only one network form is allowed, but 'nodes' is given too"},
     {"no_network_form", 4, 10, "network",
-     "expected exactly one of: nodes + edges, net, netgenerate"},
+     "expected exactly one of: nodes + edges, net, netgenerate, osm"},
+    {"osm_missing_file", 5, 8, "network.osm", "file not found: @DATA@/networks/nope.osm"},
+    {"osm_and_net", 6, 3, "network.net",
+     "only one network form is allowed, but 'osm' is given too"},
     // Documents.
     {"syntax_error", 7, 11, "(syntax)", "illegal map value"},
     {"empty", 1, 1, "(root)", "empty scenario; expected a map with keys: name, seed"},
@@ -393,6 +684,44 @@ const std::vector<BadCase> kBadCases = {
     {"expect_bad_path", 10, 3, "expect.lanes..recall", "expected a metrics.json path"},
     {"expect_min_above_max", 10, 21, "expect.lanes.mht.recall", "expected min <= max"},
     {"expect_wrong_type", 10, 27, "expect.lanes.mht.recall.min", "expected a number"},
+    // Camera distortion and the new lighting fields.
+    {"out_of_range_k1", 10, 7, "camera.k1", "expected a number in [-1, 1]"},
+    {"wrong_type_shadows", 11, 12, "lighting.shadows", "expected a boolean (true or false)"},
+    {"out_of_range_lamp_intensity", 9, 43, "lighting.lamp_intensity",
+     "expected a number in [0, 10]"},
+    // Signs: errors carry the item index.
+    {"sign_unknown_class", 11, 12, "signs[1].class",
+     "unknown sign class 'stopp'; expected a catalog key such as: "},
+    {"sign_missing_edge", 10, 5, "signs[0].edge", "missing required key 'edge'"},
+    {"sign_bad_side", 10, 46, "signs[0].side",
+     "unknown side 'middle'; expected one of: right, left"},
+    {"sign_out_of_range_face", 13, 18, "signs[0].face_size_m", "expected a number in [0.3, 1.5]"},
+    {"sign_out_of_range_yaw", 11, 49, "signs[1].yaw_deg", "expected a number in [-90, 90]"},
+    {"signs_not_a_list", 9, 8, "signs", "expected a list of sign placements (maps)"},
+    {"sign_item_scalar", 9, 9, "signs[0]", "expected a map with keys: class, edge, pos_m, side"},
+    // Scatter.
+    {"scatter_spacing", 10, 14, "scatter.spacing_m", "expected a number >= 10"},
+    {"scatter_unknown_family", 10, 21, "scatter.mix.warnings",
+     "unknown sign family or class 'warnings'; expected a family (warning, prohibition, "
+     "regulatory, informational) or a catalog key such as: "},
+    {"scatter_zero_weights", 12, 5, "scatter.mix", "expected at least one weight > 0"},
+    {"scatter_negative_weight", 9, 29, "scatter.mix.regulatory", "expected a number >= 0"},
+    {"scatter_unknown_key", 9, 11, "scatter.density",
+     "unknown key 'density'; expected one of: enabled, spacing_m, mix, face_size_m, "
+     "left_fraction"},
+    // Traffic, scenery, tunnels, sensor.
+    {"traffic_out_of_range", 11, 17, "traffic.red_fraction", "expected a number in [0, 1]"},
+    {"scenery_bad_colour", 10, 39, "scenery.building_colours[1]",
+     "expected [r, g, b] with each in [0, 1] (linear)"},
+    {"scenery_lamp_spacing", 9, 42, "scenery.lamp_spacing_m", "expected a number in [10, 200]"},
+    {"scenery_bad_interval", 10, 22, "scenery.building_height_m",
+     "expected [min, max] with 3 <= min <= max <= 80"},
+    {"tunnel_end_before_start", 12, 12, "tunnels[0].end_m", "expected a number > start_m (200)"},
+    {"tunnel_unknown_key", 10, 29, "tunnels[0].length_m",
+     "unknown key 'length_m'; expected one of: edge, start_m, end_m"},
+    {"sensor_jpeg_quality", 10, 17, "sensor.jpeg_quality", "expected an integer in [0, 100]"},
+    {"sensor_tau_zero", 9, 52, "sensor.auto_exposure_tau_s", "expected a number in (0, 10]"},
+    {"sensor_gain", 10, 9, "sensor.gain", "expected a number in [0.1, 16]"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(kBadCases),
@@ -518,7 +847,8 @@ TEST(LoadScenario, NeverThrowsAnythingButScenarioError) {
 // Presets
 
 TEST(LightingPreset, NamesAndPresetField) {
-  EXPECT_EQ(lightingPresetNames(), (std::vector<std::string>{"day", "overcast", "dusk"}));
+  EXPECT_EQ(lightingPresetNames(),
+            (std::vector<std::string>{"day", "sunny", "overcast", "dusk", "night", "fog", "rain"}));
   for (const std::string& n : lightingPresetNames()) EXPECT_EQ(lightingPreset(n).preset, n);
 }
 
@@ -556,13 +886,72 @@ TEST(LightingPreset, DuskIsLowWarmAndDim) {
   EXPECT_LT(dusk.sun_intensity, day.sun_intensity);
 }
 
+TEST(LightingPreset, DayAndSunnyCastShadowsOvercastDoesNot) {
+  EXPECT_TRUE(lightingPreset("day").shadows);
+  const Lighting sunny = lightingPreset("sunny");
+  EXPECT_TRUE(sunny.shadows);
+  EXPECT_NEAR(sunny.sun_elevation_deg, 60.0, 5.0);
+  EXPECT_GE(sunny.sun_intensity, lightingPreset("day").sun_intensity);
+  EXPECT_FALSE(lightingPreset("overcast").shadows);
+  EXPECT_TRUE(lightingPreset("dusk").shadows);  // long ones: the sun is low
+  // Daylight needs no lamps or beams.
+  for (const char* n : {"day", "sunny", "overcast"}) {
+    EXPECT_DOUBLE_EQ(lightingPreset(n).headlight_intensity, 0.0) << n;
+    EXPECT_DOUBLE_EQ(lightingPreset(n).lamp_intensity, 0.0) << n;
+  }
+}
+
+TEST(LightingPreset, NightIsLitByLampsAndBeams) {
+  const Lighting day = lightingPreset("day");
+  const Lighting night = lightingPreset("night");
+  EXPECT_LT(night.sun_elevation_deg, 0.0);
+  EXPECT_DOUBLE_EQ(night.sun_intensity, 0.0);
+  EXPECT_NEAR(night.ambient, 0.03, 0.02);
+  EXPECT_FALSE(night.shadows);
+  EXPECT_DOUBLE_EQ(night.headlight_intensity, 1.0);
+  EXPECT_DOUBLE_EQ(night.lamp_intensity, 1.0);
+  EXPECT_DOUBLE_EQ(night.retroreflection, 1.0);
+  EXPECT_GT(night.exposure, day.exposure);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(night.sky_zenith[k], 0.1f * day.sky_zenith[k]);
+    EXPECT_LT(night.sky_horizon[k], 0.1f * day.sky_horizon[k]);
+  }
+}
+
+TEST(LightingPreset, FogIsOvercastWithFog) {
+  const Lighting fog = lightingPreset("fog");
+  const Lighting oc = lightingPreset("overcast");
+  EXPECT_GE(fog.fog_density, 0.02);
+  EXPECT_LE(fog.fog_density, 0.03);
+  EXPECT_FALSE(fog.shadows);
+  EXPECT_LT(fog.sun_intensity, 0.5 * lightingPreset("day").sun_intensity);
+  EXPECT_NEAR(fog.ambient, oc.ambient, 0.2);
+  EXPECT_LT(saturation(fog.sky_zenith), 0.1f);
+  EXPECT_DOUBLE_EQ(oc.fog_density, 0.0);
+}
+
+TEST(LightingPreset, RainIsDimAndWet) {
+  const Lighting day = lightingPreset("day");
+  const Lighting rain = lightingPreset("rain");
+  EXPECT_DOUBLE_EQ(rain.rain, 1.0);
+  EXPECT_LT(rain.sun_intensity, 0.5 * day.sun_intensity);
+  EXPECT_LE(rain.exposure, day.exposure);
+  EXPECT_FALSE(rain.shadows);
+  EXPECT_LT(saturation(rain.sky_zenith), saturation(day.sky_zenith));
+  for (const std::string& n : lightingPresetNames()) {
+    if (n != "rain") {
+      EXPECT_DOUBLE_EQ(lightingPreset(n).rain, 0.0) << n;
+    }
+  }
+}
+
 TEST(LightingPreset, UnknownNameListsTheValidOnes) {
   try {
-    lightingPreset("night");
+    lightingPreset("midnight");
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("'night'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'midnight'"), std::string::npos) << what;
     for (const std::string& n : lightingPresetNames()) {
       EXPECT_NE(what.find(n), std::string::npos) << what;
     }

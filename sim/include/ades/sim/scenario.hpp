@@ -14,7 +14,7 @@
 namespace ades::sim {
 
 struct NetworkSpec {
-  enum class Kind { kNetFile, kPlainXml, kNetgenerate };
+  enum class Kind { kNetFile, kPlainXml, kNetgenerate, kOsm };
   Kind kind = Kind::kNetFile;
   std::string net_file;          ///< kNetFile: absolute path of a .net.xml
   std::string node_file;         ///< kPlainXml: absolute path of a .nod.xml
@@ -22,6 +22,7 @@ struct NetworkSpec {
   std::string netgenerate_type;  ///< kNetgenerate: "grid", "spider" or "rand"
   /// kNetgenerate: extra options passed as --key value, in file order
   std::vector<std::pair<std::string, std::string>> netgenerate_options;
+  std::string osm_file;  ///< kOsm: absolute path of an OpenStreetMap XML file (.osm)
 };
 
 struct EgoSpec {
@@ -82,6 +83,12 @@ struct SceneryParams {
   bool sidewalks = true;          ///< sidewalks and curbs along edges
   bool street_lamps = true;       ///< lamp posts (lit at night)
   double lamp_spacing_m = 35.0;   ///< m
+  /// Building wall colours (linear 0..1) drawn from uniformly; empty = the built-in muted palette.
+  std::vector<Rgb> building_colours;
+  double building_min_height_m = 6.0;    ///< m
+  double building_max_height_m = 30.0;   ///< m
+  double building_min_setback_m = 4.0;   ///< m, from the sidewalk's outer border to the front wall
+  double building_max_setback_m = 12.0;  ///< m
 };
 
 struct TunnelSpec {

@@ -1,0 +1,32 @@
+# What it is for: lane tracking through a long left-hand bend. A two-way road (one 3.5 m lane
+# per direction) runs 150 m east, then turns 90 deg left on a 250 m radius (393 m of arc), then
+# 150 m north; the ego spends about 20 of its 30 s in the bend, where the lane lines are curves
+# in the image and the straight-line lane model of the thesis is stretched. Clear day; a bend
+# warning before the curve, scattered signs of every family, light scenery.
+name: curve_day
+seed: 7
+duration_s: 30
+network:
+  nodes: networks/curve_2lane.nod.xml
+  edges: networks/curve_2lane.edg.xml
+ego:
+  route: [E0]
+  depart_speed_mps: 13.89
+  max_speed_mps: 13.89
+  depart_pos_m: 20
+lighting: day
+markings: standard
+signs:
+  - {class: bend_left, edge: E0, pos_m: 95}
+  - {class: speed_limit_50, edge: E0, pos_m: 125, side: left}
+  - {class: stop, edge: E0, pos_m: 260}
+  - {class: parking, edge: E0, pos_m: 380}
+scatter:
+  spacing_m: 80
+  left_fraction: 0.3
+scenery:
+  building_density: 0.2
+  tree_density: 0.5
+expect:
+  lanes.mht.recall: {min: 0.5}
+  lanes.mht.precision: {min: 0.5}

@@ -1,0 +1,31 @@
+# What it is for: fog. Overcast light with exponential fog of 0.025 /m (contrast down to 5 % at
+# about 120 m): the far part of the lane lines and every sign fade into grey before they are
+# near. On the bend road (radius 250 m), where the lines' far ends matter most for the curve.
+name: fog
+seed: 29
+duration_s: 25
+network:
+  nodes: networks/curve_2lane.nod.xml
+  edges: networks/curve_2lane.edg.xml
+ego:
+  route: [E0]
+  depart_speed_mps: 11.11
+  max_speed_mps: 11.11
+  depart_pos_m: 20
+lighting: fog
+markings: standard
+signs:
+  - {class: bend_left, edge: E0, pos_m: 90}
+  - {class: speed_limit_50, edge: E0, pos_m: 120, side: left}
+  - {class: stop, edge: E0, pos_m: 200}
+  - {class: parking, edge: E0, pos_m: 260}
+scatter:
+  spacing_m: 70
+scenery:
+  building_density: 0.2
+  tree_density: 0.6
+sensor:
+  noise_sigma: 1
+expect:
+  lanes.mht.recall: {min: 0.3}
+  lanes.mht.precision: {min: 0.3}

@@ -1,0 +1,34 @@
+# What it is for: flat, shadowless light. Overcast sky (diffuse light, grey sky, no shadows) on
+# a straight road with two 3.5 m lanes per direction; the ego keeps the right lane, so a dashed
+# lane line and the solid centre line are both in view, with light traffic in the other lanes.
+# Lower contrast between paint and asphalt than on a clear day.
+name: overcast
+seed: 13
+duration_s: 25
+network:
+  nodes: networks/straight_4lane.nod.xml
+  edges: networks/straight_4lane.edg.xml
+ego:
+  route: [E0]
+  depart_speed_mps: 13.89
+  max_speed_mps: 13.89
+  depart_pos_m: 20
+  depart_lane: 0
+lighting: overcast
+markings: standard
+signs:
+  - {class: speed_limit_50, edge: E0, pos_m: 70}
+  - {class: bend_left, edge: E0, pos_m: 140, side: left}
+  - {class: stop, edge: E0, pos_m: 210}
+  - {class: parking, edge: E0, pos_m: 290}
+scatter:
+  spacing_m: 75
+  left_fraction: 0.2
+traffic:
+  vehicles_per_km: 5
+scenery:
+  building_density: 0.5
+  tree_density: 0.5
+expect:
+  lanes.mht.recall: {min: 0.5}
+  lanes.mht.precision: {min: 0.5}

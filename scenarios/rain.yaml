@@ -1,0 +1,37 @@
+# What it is for: rain. Dim grey light, a wet road (rain 1: reflections, lower paint contrast),
+# light haze, low beams on, some spray-making traffic in the neighbouring lanes, and a little
+# motion blur (10 ms exposure). Straight road, two lanes per direction; the ego keeps the
+# right lane.
+name: rain
+seed: 31
+duration_s: 25
+network:
+  nodes: networks/straight_4lane.nod.xml
+  edges: networks/straight_4lane.edg.xml
+ego:
+  route: [E0]
+  depart_speed_mps: 13.89
+  max_speed_mps: 13.89
+  depart_pos_m: 20
+  depart_lane: 0
+lighting: rain
+markings: standard
+signs:
+  - {class: speed_limit_50, edge: E0, pos_m: 70}
+  - {class: bend_left, edge: E0, pos_m: 140}
+  - {class: parking, edge: E0, pos_m: 210, side: left}
+  - {class: stop, edge: E0, pos_m: 280}
+scatter:
+  spacing_m: 70
+  left_fraction: 0.2
+traffic:
+  vehicles_per_km: 10
+scenery:
+  building_density: 0.5
+  tree_density: 0.4
+sensor:
+  noise_sigma: 1.5
+  exposure_time_s: 0.01
+expect:
+  lanes.mht.recall: {min: 0.4}
+  lanes.mht.precision: {min: 0.4}

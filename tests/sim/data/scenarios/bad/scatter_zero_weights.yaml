@@ -1,0 +1,13 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]
+scatter:
+  spacing_m: 40
+  mix:
+    warning: 0
+    prohibition: 0

@@ -1,0 +1,13 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]
+signs:
+  - class: stop
+    edge: E0
+    pos_m: 60
+    face_size_m: 2

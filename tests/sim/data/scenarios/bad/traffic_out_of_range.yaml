@@ -1,0 +1,11 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]
+traffic:
+  vehicles_per_km: 15
+  red_fraction: 1.5
