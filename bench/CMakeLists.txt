@@ -4,6 +4,6 @@ add_executable(ades_bench
   bench_lanes.cpp
   bench_render.cpp
 )
-target_link_libraries(ades_bench PRIVATE ades::options ades::pipeline ades::sim ades::renderer
+target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
   benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(ades_bench PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}")

@@ -10,7 +10,7 @@ namespace {
 
 void runDetector(benchmark::State& state, ades::pipeline::LaneDetector& det) {
   cv::setNumThreads(1);
-  const auto& frames = ades::bench::benchScene().frames;
+  const auto& frames = ades::bench::plainScene().frames;
   size_t i = 0, lanes = 0;
   for (auto _ : state) {
     auto r = det.detect(frames[i++ % frames.size()]);
@@ -30,7 +30,7 @@ void BM_LanesClassical(benchmark::State& state) {
 }
 void BM_RemapColors(benchmark::State& state) {
   cv::setNumThreads(1);
-  const auto& frames = ades::bench::benchScene().frames;
+  const auto& frames = ades::bench::plainScene().frames;
   cv::Mat bin;
   size_t i = 0;
   for (auto _ : state) {

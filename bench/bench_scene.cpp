@@ -1,47 +1,61 @@
 #include "bench_scene.hpp"
 
-#include <unistd.h>
+#include <string>
 
-#include <filesystem>
-#include <memory>
-
-#include "ades/sim/network_builder.hpp"
-#include "ades/sim/sumo_session.hpp"
+#include "ades/sim/scenario.hpp"
 
 namespace ades::bench {
+namespace {
 
-BenchScene& benchScene() {
-  static BenchScene scene;
-  static std::unique_ptr<renderer::Renderer> renderer;
-  if (renderer) return scene;
-  scene.scenario = sim::loadScenario(std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml");
-  const auto& sc = scene.scenario;
-  std::string dir = (std::filesystem::temp_directory_path() / "ades-bench-XXXXXX").string();
-  if (!mkdtemp(dir.data())) throw std::runtime_error("mkdtemp failed");
-  const std::string net_file = sim::buildNetwork(sc.network, dir, sc.seed);
-  {
-    sim::SumoOptions so;
-    so.net_file = net_file;
-    so.seed = sc.seed;
-    so.step_length_s = sc.sumo_step_s;
-    sim::SumoSession session(so);
-    session.addEgo(sc.ego);
-    renderer = std::make_unique<renderer::Renderer>(sc.camera);
-    renderer->setScene(session.network(), sc.markings, sc.seed);
-    const double dt = sc.duration_s / 60.0;
-    for (int i = 0; i < 60; ++i) {
-      session.stepTo(0.1 + i * dt);
-      if (!session.egoActive()) break;
-      sim::PinholeCamera cam(sc.camera);
-      cam.setVehiclePose(session.egoPose());
-      cv::Mat f;
-      renderer->render(cam, sc.lighting, f);
-      scene.cameras.push_back(cam);
-      scene.frames.push_back(f);
-    }
+sim::Scenario load(const std::string& name) {
+  return sim::loadScenario(std::string(ADES_SCENARIO_DIR) + "/" + name + ".yaml");
+}
+
+void sample(BenchScene& s, long first, long step, int n) {
+  cv::Mat f;
+  for (int i = 0; i < n; ++i) {
+    if (!s.world->advanceTo(first + i * step)) break;
+    s.world->renderColour(f);
+    s.world->applyEffects(f);
+    s.frames.push_back(f.clone());
   }
-  std::filesystem::remove_all(dir);
-  scene.renderer = renderer.get();
+  s.first_frame = s.world->frame();
+}
+
+}  // namespace
+
+// libsumo allows one session per process: the two scenes share it by taking turns.
+BenchScene& plainScene() {
+  static BenchScene scene;
+  if (!scene.world) {
+    scene.world = std::make_unique<harness::ScenarioWorld>(load("straight_day"));
+    sample(scene, 3, 14, 60);
+    scene.world.reset();  // frees the SUMO session; the frames stay
+  }
+  return scene;
+}
+
+BenchScene& fullScene() {
+  static BenchScene scene;
+  if (!scene.world) {
+    sim::Scenario sc = load("straight_day");
+    sc.signs.clear();
+    const char* keys[] = {"speed_limit_50", "bend_left", "stop", "parking"};
+    for (int i = 0; i < 20; ++i) {
+      sim::SignPlacement p;
+      p.class_key = keys[i % 4];
+      p.edge_id = "E0";
+      p.pos_m = 60.0 + 10.0 * i;
+      p.left_side = i % 2 == 1;
+      sc.signs.push_back(p);
+    }
+    sc.scatter.enabled = false;
+    sc.scenery.enabled = true;
+    sc.lighting.shadows = true;
+    sc.traffic.vehicles_per_km = 30.0 / 4.0;  // 4 km of lanes: about 30 vehicles
+    scene.world = std::make_unique<harness::ScenarioWorld>(sc);
+    sample(scene, 0, 1, 1);
+  }
   return scene;
 }
 

@@ -1,23 +1,24 @@
 #pragma once
-// Rendered frames of the default scenario, made once per process for the benchmarks.
+// Rendered frames of scenarios, made once per process for the benchmarks.
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
-#include "ades/renderer/renderer.hpp"
-#include "ades/sim/camera.hpp"
-#include "ades/sim/scenario.hpp"
+#include "ades/harness/scenario_world.hpp"
 
 namespace ades::bench {
 
 struct BenchScene {
-  sim::Scenario scenario;
-  std::vector<sim::PinholeCamera> cameras;  ///< camera placed at sampled ego poses
-  std::vector<cv::Mat> frames;              ///< the frames rendered from them
-  renderer::Renderer* renderer = nullptr;   ///< the renderer that drew them, scene loaded
+  std::unique_ptr<harness::ScenarioWorld> world;
+  std::vector<cv::Mat> frames;  ///< output frames at the sampled poses
+  long first_frame = 0;         ///< the world stands at this frame after setup
 };
 
-/// straight_day, 60 poses spread over its drive.
-BenchScene& benchScene();
+/// straight_day as shipped: 60 frames spread over its drive.
+BenchScene& plainScene();
+/// The "full scene" of the renderer target: straight_day with 20 signs close ahead, roadside
+/// scenery, sun shadows and 30 vehicles; the world stands at a frame with traffic in view.
+BenchScene& fullScene();
 
 }  // namespace ades::bench

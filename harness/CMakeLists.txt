@@ -1,5 +1,6 @@
 add_library(ades_harness
   src/run_loop.cpp
+  src/scenario_world.cpp
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -8,4 +9,4 @@ target_link_libraries(ades_harness
   PRIVATE nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc opencv_imgcodecs)
 
 add_executable(ades src/main.cpp)
-target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11)
+target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11 opencv_imgcodecs opencv_imgproc)

@@ -14,14 +14,14 @@
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "ades/ground_truth/lane_ground_truth.hpp"
+#include "ades/ground_truth/sign_ground_truth.hpp"
 #include "ades/pipeline/lane_detection.hpp"
-#include "ades/renderer/renderer.hpp"
-#include "ades/sim/network_builder.hpp"
-#include "ades/sim/sumo_session.hpp"
+#include "ades/harness/scenario_world.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,20 +47,6 @@ StageTiming summarize(std::vector<double> v) {
   t.p95_ms = at(0.95);
   return t;
 }
-
-// A temporary folder removed on scope exit (the generated network lives there).
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "ades-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary folder");
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // Writes a file next to its final name, then renames, so a reader never sees half of it.
 void writeAtomically(const fs::path& final_path, const std::string& text) {
@@ -95,6 +81,59 @@ void drawLine(cv::Mat& img, const pipeline::PolarLine& l, const pipeline::PolarF
     cv::line(img, a, b, colour, thickness, cv::LINE_AA);
 }
 
+void drawSignBoxes(cv::Mat& img, const std::vector<ground_truth::SignGt>& signs) {
+  for (const auto& g : signs) {
+    const cv::Scalar colour = g.counted ? cv::Scalar(0, 255, 255) : cv::Scalar(0, 140, 255);
+    cv::rectangle(img, cv::Rect(g.bbox), colour, 1);
+  }
+}
+
+// False colours for an ID buffer: road black, scenery grey, vehicles and signs hashed.
+cv::Mat colourIds(const cv::Mat& ids) {
+  cv::Mat out(ids.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  for (int y = 0; y < ids.rows; ++y) {
+    const int* in = ids.ptr<int>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < ids.cols; ++x) {
+      const int id = in[x];
+      if (id == 0) continue;
+      if (id == sim::kIdScenery) {
+        o[x] = {90, 90, 90};
+        continue;
+      }
+      const unsigned h = static_cast<unsigned>(id) * 2654435761u;
+      o[x] = {static_cast<uchar>(64 + (h >> 8) % 192), static_cast<uchar>(64 + (h >> 16) % 192),
+              static_cast<uchar>(64 + (h >> 24) % 192)};
+    }
+  }
+  return out;
+}
+
+void writePng(const fs::path& path, const cv::Mat& img) {
+  const fs::path tmp = path.parent_path() / (path.stem().string() + ".partial.png");
+  if (!cv::imwrite(tmp.string(), img)) throw std::runtime_error("cannot write " + tmp.string());
+  fs::rename(tmp, path);
+}
+
+void writeInspectionPngs(const std::string& dir, long k, const cv::Mat& frame, const cv::Mat& ids,
+                         const std::vector<ground_truth::LaneBoundaryGt>& lanes,
+                         const std::vector<ground_truth::SignGt>& signs, int roi_top) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%05ld", k);
+  const fs::path d(dir);
+  writePng(d / (std::string("frame_") + name + ".png"), frame);
+  writePng(d / (std::string("ids_") + name + ".png"), colourIds(ids));
+  cv::Mat vis = frame.clone();
+  cv::line(vis, {0, roi_top}, {vis.cols - 1, roi_top}, {128, 128, 128}, 1);
+  for (const auto& g : lanes) {
+    std::vector<cv::Point> pts;
+    for (const auto& q : g.image_polyline) pts.emplace_back(cvRound(q.x), cvRound(q.y));
+    cv::polylines(vis, pts, false, {0, 255, 0}, 1, cv::LINE_AA);
+  }
+  drawSignBoxes(vis, signs);
+  writePng(d / (std::string("gt_") + name + ".png"), vis);
+}
+
 struct Progress {
   bool enabled, tty;
   long total;
@@ -125,8 +164,9 @@ struct Progress {
   }
 };
 
-const char* const kStages[] = {"sim",   "render", "ground_truth", "lanes_mht", "lanes_classical",
-                               "score", "total"};
+const char* const kStages[] = {"sim",          "render",    "render_ids",      "effects",
+                               "ground_truth", "lanes_mht", "lanes_classical", "score",
+                               "total"};
 
 nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
   nlohmann::json m;
@@ -138,6 +178,9 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
   m["lanes"] = {{"mht", laneJson(res.mht)},
                 {"classical", laneJson(res.classical)},
                 {"gt_boundaries", res.gt_boundaries}};
+  m["signs_gt"] = {{"placed", res.signs_placed},
+                   {"views", res.sign_views},
+                   {"views_counted", res.sign_views_counted}};
   nlohmann::json tj = nlohmann::json::object();
   for (const char* k : kStages) {
     const auto it = res.timing.find(k);
@@ -182,30 +225,16 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   res.frames_planned = static_cast<long>(std::floor(sc.duration_s / dt + 1e-9));
   if (opt.max_frames >= 0) res.frames_planned = std::min(res.frames_planned, opt.max_frames);
 
-  TempDir work;
-  const std::string net_file = sim::buildNetwork(sc.network, work.path.string(), sc.seed);
-
-  sim::SumoOptions so;
-  so.net_file = net_file;
-  so.seed = sc.seed;
-  so.step_length_s = sc.sumo_step_s;
-  sim::SumoSession session(so);
-  session.addEgo(sc.ego);
-  // SUMO inserts the ego on the next step; frame 0 is the first step it is on the road.
-  for (int i = 0; i < 1000 && !session.egoActive(); ++i)
-    session.stepTo(session.time() + sc.sumo_step_s);
-  if (!session.egoActive()) throw sim::SumoError("the ego vehicle could not be inserted");
-  const double t0 = session.time();
-
-  const sim::RoadNetwork net = session.network();
-  renderer::Renderer renderer(sc.camera);
-  renderer.setScene(net, sc.markings, sc.seed);
-  sim::PinholeCamera camera(sc.camera);
+  ScenarioWorld world(sc);
+  res.signs_placed = static_cast<long>(world.signs().size());
+  const sim::RoadNetwork& net = world.network();
+  const sim::PinholeCamera& camera = world.camera();
   auto mht = pipeline::makeMhtDetector();
   auto classical = pipeline::makeClassicalDetector();
   const pipeline::PolarFrame ref = pipeline::thesisReference(sc.camera.width, sc.camera.height);
   const int roi_top = sc.camera.height - pipeline::kLaneRoiRows;
 
+  if (!opt.png_dir.empty()) fs::create_directories(opt.png_dir);
   fs::path out_dir;
   fs::path video_tmp;
   cv::VideoWriter video;
@@ -229,34 +258,44 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   csv << std::setprecision(10);
   csv << "frame,time_s,x_m,y_m,z_m,heading_rad,speed_mps,lane_id,lane_index,lateral_offset_m,"
          "gt_lanes,gt_ego_lanes,mht_detections,mht_tp,mht_fn,mht_fp,classical_detections,"
-         "classical_tp,classical_fn,classical_fp\n";
+         "classical_tp,classical_fn,classical_fp,vehicles,signs_in_view,signs_counted\n";
 
   std::map<std::string, std::vector<double>> times;
-  for (const char* k :
-       {"sim", "render", "ground_truth", "lanes_mht", "lanes_classical", "score", "total"})
-    times[k].reserve(res.frames_planned);
+  for (const char* k : kStages) times[k].reserve(res.frames_planned);
   Progress progress{opt.progress, static_cast<bool>(isatty(STDERR_FILENO)), res.frames_planned};
-  cv::Mat frame;
+  cv::Mat frame, ids;
   double loop_ms = 0.0;
   for (long k = 0; k < res.frames_planned; ++k) {
     const auto t_start = Clock::now();
     auto t = t_start;
-    if (k > 0) session.stepTo(t0 + k * dt);
-    if (!session.egoActive()) {
+    if (!world.advanceTo(k)) {
       res.ended_early = true;
       break;
     }
-    const sim::VehiclePose pose = session.egoPose();
-    camera.setVehiclePose(pose);
+    const sim::VehiclePose& pose = world.egoPose();
+    const auto& vehicles = world.vehicles();
     times["sim"].push_back(msSince(t));
 
     t = Clock::now();
-    renderer.render(camera, sc.lighting, frame);
+    world.renderColour(frame);
     times["render"].push_back(msSince(t));
 
     t = Clock::now();
-    const auto gt = ground_truth::computeLaneGroundTruth(net, camera, pose);
+    world.renderIds(ids);
+    times["render_ids"].push_back(msSince(t));
+
+    t = Clock::now();
+    world.applyEffects(frame);
+    times["effects"].push_back(msSince(t));
+
+    t = Clock::now();
+    const auto gt = ground_truth::computeLaneGroundTruth(net, camera, pose, ids, sc.markings);
+    const auto sign_gt = ground_truth::computeSignGroundTruth(world.signs(), camera, ids);
     times["ground_truth"].push_back(msSince(t));
+    const long signs_counted =
+        std::count_if(sign_gt.begin(), sign_gt.end(), [](const auto& g) { return g.counted; });
+    res.sign_views += static_cast<long>(sign_gt.size());
+    res.sign_views_counted += signs_counted;
 
     t = Clock::now();
     const pipeline::LaneResult rm = mht->detect(frame);
@@ -282,7 +321,11 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
         << pose.heading_rad << ',' << pose.speed_mps << ',' << pose.lane_id << ','
         << pose.lane_index << ',' << pose.lateral_offset_m << ',' << gt.size() << ',' << ego_lanes
         << ',' << rm.lanes.size() << ',' << sm.tp << ',' << sm.fn << ',' << sm.fp << ','
-        << rc.lanes.size() << ',' << scl.tp << ',' << scl.fn << ',' << scl.fp << '\n';
+        << rc.lanes.size() << ',' << scl.tp << ',' << scl.fn << ',' << scl.fp << ','
+        << vehicles.size() << ',' << sign_gt.size() << ',' << signs_counted << '\n';
+
+    if (!opt.png_dir.empty() && k % std::max(1L, opt.png_every) == 0)
+      writeInspectionPngs(opt.png_dir, k, frame, ids, gt, sign_gt, roi_top);
 
     if (video.isOpened()) {
       cv::Mat vis = frame.clone();
@@ -292,12 +335,13 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
         for (const auto& q : g.image_polyline) pts.emplace_back(cvRound(q.x), cvRound(q.y));
         cv::polylines(vis, pts, false, {0, 255, 0}, 1, cv::LINE_AA);
       }
+      drawSignBoxes(vis, sign_gt);
       for (const auto& l : rc.lanes) drawLine(vis, l, ref, roi_top, {255, 128, 0}, 1);
       for (const auto& l : rm.lanes) drawLine(vis, l, ref, roi_top, {0, 0, 255}, 2);
       char text[160];
       std::snprintf(text, sizeof text, "%s  t=%.2fs  GT %zu  MHT tp%d fn%d fp%d  HT tp%d fn%d fp%d",
-                    sc.name.c_str(), pose.time_s - t0, gt.size(), sm.tp, sm.fn, sm.fp, scl.tp,
-                    scl.fn, scl.fp);
+                    sc.name.c_str(), pose.time_s - world.frameTime(0), gt.size(), sm.tp, sm.fn,
+                    sm.fp, scl.tp, scl.fn, scl.fp);
       cv::putText(vis, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 3, cv::LINE_AA);
       cv::putText(vis, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {255, 255, 255}, 1,
                   cv::LINE_AA);
@@ -396,8 +440,7 @@ void printSummary(const RunResult& r, std::ostream& os) {
      << std::left << std::setw(16) << "timing (ms)" << std::right << std::setw(10) << "median"
      << std::setw(10) << "p95"
      << "\n";
-  for (const char* k :
-       {"sim", "render", "ground_truth", "lanes_mht", "lanes_classical", "score", "total"}) {
+  for (const char* k : kStages) {
     auto it = r.timing.find(k);
     if (it == r.timing.end()) continue;
     os << std::left << std::setw(16) << k << std::right << std::fixed << std::setprecision(3)

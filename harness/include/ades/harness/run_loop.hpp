@@ -17,6 +17,8 @@ struct RunOptions {
   bool write_video = false;   ///< video.mp4 with ground truth and detections drawn
   long max_frames = -1;       ///< frames to score; -1: the scenario's duration
   bool progress = true;       ///< progress lines on stderr
+  std::string png_dir;        ///< when set: frame, ID-mask and ground-truth PNGs go here
+  long png_every = 1;         ///< every Nth frame for png_dir
 };
 
 /// Median and 95th percentile of a stage's per-frame time.
@@ -33,6 +35,9 @@ struct RunResult {
   ground_truth::LaneScoreTotals mht;
   ground_truth::LaneScoreTotals classical;
   long gt_boundaries = 0;                     ///< ground-truth boundaries over all frames
+  long signs_placed = 0;                      ///< signs in the world
+  long sign_views = 0;                        ///< (sign, frame) pairs in view
+  long sign_views_counted = 0;                ///< of those, counted (large and visible enough)
   std::map<std::string, StageTiming> timing;  ///< keys as in metrics.json timing_ms
   double loop_fps = 0.0;                      ///< frames / time in the loop (all stages, no video)
   std::string out_dir;                        ///< where outputs went (empty when none)
