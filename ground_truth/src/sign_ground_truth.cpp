@@ -10,11 +10,12 @@
 namespace ades::ground_truth {
 namespace {
 
-// Unit axes of a face: right and up in the face plane, and its outward normal.
+// Unit axes of a face: "right" (the viewer's left, seen from the front) and up in the face
+// plane, and its outward normal. The renderer builds faces on the same axes, so a positive
+// tilt turns a sign clockwise as seen from the front.
 void faceAxes(const sim::SignInstance& s, Eigen::Vector3d& right, Eigen::Vector3d& up,
               Eigen::Vector3d& normal) {
   normal = Eigen::Vector3d(std::cos(s.facing_rad), std::sin(s.facing_rad), 0.0);
-  // Seen from the front, right is the normal turned clockwise about z.
   const Eigen::Vector3d r0(std::sin(s.facing_rad), -std::cos(s.facing_rad), 0.0);
   const Eigen::Vector3d u0(0.0, 0.0, 1.0);
   const double c = std::cos(s.tilt_rad), t = std::sin(s.tilt_rad);

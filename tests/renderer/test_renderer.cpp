@@ -3,15 +3,23 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include <time.h>
+
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "ades/renderer/renderer.hpp"
+#include "ades/renderer/scene_mesh.hpp"
 #include "test_scenes.hpp"
 
 namespace ades::renderer {
@@ -453,6 +461,702 @@ TEST(Renderer, TwoRenderersInterleaved) {
   a.render(cam, sim::Lighting{}, fa2);
   EXPECT_EQ(std::memcmp(fa1.data, fa2.data, fa1.total() * fa1.elemSize()), 0);
   EXPECT_NE(std::memcmp(fa1.data, fb.data, fa1.total() * fa1.elemSize()), 0);
+}
+
+// ---- The world: signs, vehicles, scenery, shadows, night, weather ----------------------------
+
+/// Views of the town scene as PNGs (ADES_RENDER_VIEWS=<dir> writes <dir>/r3_*.png; skipped
+/// otherwise). For looking at, not for asserting.
+TEST(RendererViews, SavePngs) {
+  const char* dir = std::getenv("ADES_RENDER_VIEWS");
+  if (!dir) GTEST_SKIP() << "set ADES_RENDER_VIEWS=<dir> to write the views";
+  const std::string out(dir);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  cv::Mat bgr;
+  {
+    const test::TownScene town = test::townScene(50.0);
+    Renderer r(cam.params());
+    r.setScene(town.net, sim::MarkingStyle{}, 3);
+    r.setWorld(town.scenery, town.signs);
+    r.render(cam, test::dayLight(), town.vehicles, bgr);
+    cv::imwrite(out + "/r3_day.png", bgr);
+    sim::Lighting noshadow = test::dayLight();
+    noshadow.shadows = false;
+    r.render(cam, noshadow, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_day_noshadow.png", bgr);
+    sim::Lighting low = test::dayLight();
+    low.sun_elevation_deg = 25.0;
+    low.sun_azimuth_deg = 200.0;
+    r.render(cam, low, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_shadows.png", bgr);
+    sim::Lighting night = test::nightLight();
+    night.exposure = 3.0;  // as an auto-exposed camera would
+    r.render(cam, night, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_night.png", bgr);
+    r.render(cam, test::duskLight(), town.vehicles, bgr);
+    cv::imwrite(out + "/r3_dusk.png", bgr);
+    sim::Lighting fog = test::dayLight();
+    fog.fog_density = 0.02;
+    r.render(cam, fog, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_fog.png", bgr);
+    sim::Lighting rain = test::overcastLight();
+    rain.rain = 1.0;
+    r.render(cam, rain, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_rain.png", bgr);
+    sim::Lighting rain_night = night;
+    rain_night.rain = 1.0;
+    r.render(cam, rain_night, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_rain_night.png", bgr);
+    cv::Mat ids;
+    r.renderIds(cam, town.vehicles, ids);
+    cv::Mat vis(ids.size(), CV_8UC3);
+    for (int y = 0; y < ids.rows; ++y)
+      for (int x = 0; x < ids.cols; ++x) {
+        const int id = ids.at<int>(y, x);
+        const unsigned h = static_cast<unsigned>(id) * 2654435761u;
+        vis.at<cv::Vec3b>(y, x) =
+            id == 0 ? cv::Vec3b(0, 0, 0)
+                    : cv::Vec3b(64 + (h >> 8) % 192, 64 + (h >> 16) % 192, 64 + (h >> 24) % 192);
+      }
+    cv::imwrite(out + "/r3_ids.png", vis);
+  }
+  {
+    const test::TownScene town = test::townScene(50.0, true);
+    Renderer r(cam.params());
+    r.setScene(town.net, sim::MarkingStyle{}, 3);
+    r.setWorld(town.scenery, town.signs);
+    sim::PinholeCamera in = cam;
+    in.setVehiclePose(test::straightRoadPose(100.0));
+    r.render(in, test::dayLight(), town.vehicles, bgr);
+    cv::imwrite(out + "/r3_tunnel_portal.png", bgr);
+    in.setVehiclePose(test::straightRoadPose(200.0));
+    r.render(in, test::dayLight(), town.vehicles, bgr);
+    cv::imwrite(out + "/r3_tunnel.png", bgr);
+    in.setVehiclePose(test::straightRoadPose(30.0));
+    r.render(in, test::dayLight(), town.vehicles, bgr);
+    cv::imwrite(out + "/r3_tunnel_far.png", bgr);
+    sim::Lighting night = test::nightLight();
+    night.exposure = 3.0;
+    in.setVehiclePose(test::straightRoadPose(200.0));
+    r.render(in, night, town.vehicles, bgr);
+    cv::imwrite(out + "/r3_tunnel_night.png", bgr);
+  }
+}
+
+/// Mean grey of the pixels whose ground point (z = 0) lies in [x0, x1] x [y0, y1].
+double groundPatchGrey(const cv::Mat& img, const sim::PinholeCamera& cam, double x0, double x1,
+                       double y0, double y1, int* count = nullptr) {
+  double sum = 0;
+  int n = 0;
+  for (int row = kRoiTop; row < img.rows; ++row)
+    for (int col = 0; col < img.cols; ++col) {
+      const auto g = cam.pixelToGround({static_cast<double>(col), static_cast<double>(row)});
+      if (!g || g->x() < x0 || g->x() > x1 || g->y() < y0 || g->y() > y1) continue;
+      sum += grey(img, row, col);
+      ++n;
+    }
+  if (count) *count = n;
+  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+// A building between the sun and the road: the road in its cast shadow is darker than the lit
+// road nearby; with shadows off the same pixels are exactly those of the road without it.
+TEST(RendererWorld, BuildingCastsShadowOnTheRoad) {
+  const sim::RoadNetwork net = test::straightRoad();
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  sim::Scenery scenery;
+  // 10 m high box right of the road, x 65..75, y -11..-5; the sun due south (from -y) at 40 deg
+  // throws its shadow 11.9 m toward +y: over the whole road between x 65 and 75.
+  scenery.objects.push_back(test::sceneryObject(sim::SceneryObject::Kind::kBuilding, 70.0, -8.0,
+                                                10.0, 6.0, 10.0, {0.6f, 0.6f, 0.6f}));
+  sim::Lighting light;
+  light.sun_elevation_deg = 40.0;
+  light.sun_azimuth_deg = 180.0;
+  Renderer r(cam.params());
+  r.setScene(net, sim::MarkingStyle{}, 1);
+  cv::Mat bare, lit, off;
+  light.shadows = true;
+  r.render(cam, light, bare);
+  bare = bare.clone();
+  r.setWorld(scenery, {});
+  r.render(cam, light, lit);
+  lit = lit.clone();
+  light.shadows = false;
+  r.render(cam, light, off);
+  int n_shadow = 0, n_lit = 0;
+  const double in_shadow = groundPatchGrey(lit, cam, 66.5, 73.5, -3.0, 1.0, &n_shadow);
+  const double in_sun = groundPatchGrey(lit, cam, 80.0, 90.0, -3.0, 1.0, &n_lit);
+  ASSERT_GT(n_shadow, 100);
+  ASSERT_GT(n_lit, 100);
+  RecordProperty("shadow_grey", std::to_string(in_shadow));
+  RecordProperty("sun_grey", std::to_string(in_sun));
+  EXPECT_LT(in_shadow, 0.8 * in_sun) << "shadow " << in_shadow << " sun " << in_sun;
+  const double bare_shadow = groundPatchGrey(bare, cam, 66.5, 73.5, -3.0, 1.0);
+  EXPECT_NEAR(in_sun, groundPatchGrey(bare, cam, 80.0, 90.0, -3.0, 1.0), 0.5);
+  // Shadows off: the patch is as without the building, byte for byte.
+  EXPECT_NEAR(groundPatchGrey(off, cam, 66.5, 73.5, -3.0, 1.0), bare_shadow, 1e-9);
+  EXPECT_NEAR(groundPatchGrey(off, cam, 66.5, 73.5, -3.0, 1.0) /
+                  groundPatchGrey(off, cam, 80.0, 90.0, -3.0, 1.0),
+              1.0, 0.08);
+}
+
+/// The first catalog class of a shape (and family, unless any).
+const sim::SignClass& classOf(sim::SignShape shape, std::optional<sim::SignFamily> family = {}) {
+  for (const auto& c : sim::signCatalog())
+    if (c.shape == shape && (!family || c.family == *family)) return c;
+  throw std::runtime_error("no such sign class in the catalog");
+}
+
+/// Pixel bounding box (inclusive column and row ranges) and pixel count of an id.
+struct IdBox {
+  int c0 = 1 << 30, c1 = -1, r0 = 1 << 30, r1 = -1, n = 0;
+};
+IdBox idBox(const cv::Mat& ids, int id) {
+  IdBox b;
+  for (int r = 0; r < ids.rows; ++r)
+    for (int c = 0; c < ids.cols; ++c)
+      if (ids.at<int>(r, c) == id) {
+        b.c0 = std::min(b.c0, c);
+        b.c1 = std::max(b.c1, c);
+        b.r0 = std::min(b.r0, r);
+        b.r1 = std::max(b.r1, r);
+        ++b.n;
+      }
+  return b;
+}
+
+/// The pixels whose centres lie in the bounding box of the face's four projected corners.
+IdBox cornerBox(const sim::SignInstance& s, const sim::PinholeCamera& cam) {
+  Eigen::Vector3d right, up, normal;
+  signFaceAxes(s, right, up, normal);
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  for (const double x : {-0.5, 0.5})
+    for (const double y : {-0.5, 0.5}) {
+      const auto uv = cam.project(s.face_centre_m + s.face_size_m * (x * right + y * up));
+      EXPECT_TRUE(uv.has_value());
+      if (!uv) continue;
+      u0 = std::min(u0, uv->x());
+      u1 = std::max(u1, uv->x());
+      v0 = std::min(v0, uv->y());
+      v1 = std::max(v1, uv->y());
+    }
+  IdBox b;
+  b.c0 = static_cast<int>(std::ceil(u0));
+  b.c1 = static_cast<int>(std::floor(u1));
+  b.r0 = static_cast<int>(std::ceil(v0));
+  b.r1 = static_cast<int>(std::floor(v1));
+  return b;
+}
+
+double boxIoU(const IdBox& a, const IdBox& b) {
+  const int iw = std::min(a.c1, b.c1) - std::max(a.c0, b.c0) + 1;
+  const int ih = std::min(a.r1, b.r1) - std::max(a.r0, b.r0) + 1;
+  if (iw <= 0 || ih <= 0) return 0.0;
+  const double inter = static_cast<double>(iw) * ih;
+  const double area_a = static_cast<double>(a.c1 - a.c0 + 1) * (a.r1 - a.r0 + 1);
+  const double area_b = static_cast<double>(b.c1 - b.c0 + 1) * (b.r1 - b.r0 + 1);
+  return inter / (area_a + area_b - inter);
+}
+
+/// A straight road with signs (and optionally vehicles), the ego at x = 50 (camera x 48.5).
+struct SignScene {
+  sim::RoadNetwork net = test::straightRoad();
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  std::vector<sim::SignInstance> signs;
+  SignScene() { cam.setVehiclePose(test::straightRoadPose(50.0)); }
+  double camX() const { return cam.position().x(); }
+};
+
+// Signs 20 m and 60 m ahead on the right: their faces in the ID buffer cover the pixels of
+// their projected corners' box; a red-bordered circle renders red-ish there; the rest of the
+// view (road, ground, sky) is 0, the post and back plate are the sign's back id.
+TEST(RendererWorld, SignsAppearWhereTheCameraProjectsThem) {
+  const sim::SignClass& red_circle =
+      classOf(sim::SignShape::kCircle, sim::SignFamily::kProhibition);
+  const sim::SignClass& square = classOf(sim::SignShape::kRectangle);
+  SignScene sc;
+  const auto sign = [&](int id, const sim::SignClass& cls, double ahead, double size) {
+    sim::SignInstance s;
+    s.instance_id = id;
+    s.class_id = cls.id;
+    s.face_centre_m = Eigen::Vector3d(sc.camX() + ahead, -4.5, 2.0);
+    s.facing_rad = M_PI;
+    s.face_size_m = size;
+    return s;
+  };
+  sc.signs = {sign(11, red_circle, 20.0, 0.9), sign(12, square, 20.0, 0.7),
+              sign(13, red_circle, 60.0, 0.9), sign(14, square, 60.0, 0.9)};
+  sc.signs[1].face_centre_m.y() = -6.0;  // beside the first
+  sc.signs[3].face_centre_m.y() = -6.5;
+  Renderer r(sc.cam.params());
+  r.setScene(sc.net, sim::MarkingStyle{}, 1);
+  r.setWorld(sim::Scenery{}, sc.signs);
+  cv::Mat ids, bgr;
+  r.renderIds(sc.cam, {}, ids);
+  r.render(sc.cam, sim::Lighting{}, bgr);
+  ASSERT_EQ(ids.type(), CV_32SC1);
+  ASSERT_EQ(ids.size(), bgr.size());
+  for (const auto& s : sc.signs) {
+    SCOPED_TRACE("sign " + std::to_string(s.instance_id));
+    const IdBox got = idBox(ids, kIdSignBase + s.instance_id);
+    const IdBox want = cornerBox(s, sc.cam);
+    ASSERT_GT(got.n, 0);
+    const double iou = boxIoU(got, want);
+    RecordProperty("iou_" + std::to_string(s.instance_id), std::to_string(iou));
+    EXPECT_GE(iou, 0.9) << "got cols " << got.c0 << ".." << got.c1 << " rows " << got.r0 << ".."
+                        << got.r1 << ", want " << want.c0 << ".." << want.c1 << " rows " << want.r0
+                        << ".." << want.r1;
+    if (s.class_id == square.id) {  // a full square: every pixel of the box
+      EXPECT_GE(got.n, 0.9 * (want.c1 - want.c0 + 1) * (want.r1 - want.r0 + 1));
+    }
+    if (s.class_id == red_circle.id && s.face_centre_m.x() - sc.camX() < 30) {
+      int red = 0;
+      for (int row = got.r0; row <= got.r1; ++row)
+        for (int col = got.c0; col <= got.c1; ++col) {
+          if (ids.at<int>(row, col) != kIdSignBase + s.instance_id) continue;
+          const cv::Vec3b p = bgr.at<cv::Vec3b>(row, col);
+          red += p[2] > p[1] + 40 && p[2] > p[0] + 40;
+        }
+      EXPECT_GE(red, got.n / 5) << "red pixels " << red << " of " << got.n;
+    }
+  }
+  // Everything else: the post below the face (back id) and 0.
+  const int post_col = (idBox(ids, kIdSignBase + 11).c0 + idBox(ids, kIdSignBase + 11).c1) / 2;
+  const int below = idBox(ids, kIdSignBase + 11).r1 + 3;
+  EXPECT_EQ(ids.at<int>(below, post_col), kIdSignBackBase + 11);
+  int nonzero = 0;
+  for (int row = 0; row < ids.rows; ++row)
+    for (int col = 0; col < ids.cols; ++col) {
+      const int id = ids.at<int>(row, col);
+      const bool sign_id = (id > kIdSignBase && id < kIdSignBase + 20) ||
+                           (id > kIdSignBackBase && id < kIdSignBackBase + 20);
+      if (!sign_id) nonzero += id != 0;
+    }
+  EXPECT_EQ(nonzero, 0);
+}
+
+// The back of a sign seen from behind carries the back id, and no face pixel shows.
+TEST(RendererWorld, SignSeenFromBehindShowsItsBack) {
+  SignScene sc;
+  sim::SignInstance s = test::roadSign(5, "stop", sc.camX() + 15.0, -4.5, 2.0, 0.9);
+  s.facing_rad = 0.0;  // facing away from the camera
+  sc.signs = {s};
+  Renderer r(sc.cam.params());
+  r.setScene(sc.net, sim::MarkingStyle{}, 1);
+  r.setWorld(sim::Scenery{}, sc.signs);
+  cv::Mat ids;
+  r.renderIds(sc.cam, {}, ids);
+  EXPECT_EQ(idBox(ids, kIdSignBase + 5).n, 0);
+  EXPECT_GT(idBox(ids, kIdSignBackBase + 5).n, 50);
+}
+
+// A vehicle ahead hides the marking and the sign behind it in the ID buffer; ids are 0 on the
+// road around it, and its pixels carry kIdVehicleBase + its index.
+TEST(RendererWorld, VehicleOccludesSignAndMarking) {
+  SignScene sc;
+  // A sign low over the lane, 30 m ahead; a truck 12 m ahead in the same lane hides it.
+  sim::SignInstance s = test::roadSign(7, "stop", sc.camX() + 30.0, -1.75, 1.5, 0.9);
+  s.has_post = false;
+  sc.signs = {s};
+  Renderer r(sc.cam.params());
+  r.setScene(sc.net, sim::MarkingStyle{}, 1);
+  r.setWorld(sim::Scenery{}, sc.signs);
+  cv::Mat free_ids, ids;
+  r.renderIds(sc.cam, {}, free_ids);
+  const IdBox face = idBox(free_ids, kIdSignBase + 7);
+  ASSERT_GT(face.n, 50);
+  std::vector<sim::VehicleState> vehicles = {
+      test::roadVehicle(sc.camX() + 8.0, 1.75, true),  // index 0: oncoming, left of the truck
+      test::roadVehicle(sc.camX() + 12.0 + 12.0, -1.75, false, true)};  // index 1: truck ahead
+  r.renderIds(sc.cam, vehicles, ids);
+  EXPECT_EQ(idBox(ids, kIdSignBase + 7).n, 0) << "the truck hides the sign";
+  const IdBox truck = idBox(ids, kIdVehicleBase + 1);
+  ASSERT_GT(truck.n, 1000);
+  EXPECT_GT(idBox(ids, kIdVehicleBase + 0).n, 0);
+  // The truck's box contains the sign's (it is in front of it).
+  EXPECT_LE(truck.c0, face.c0);
+  EXPECT_GE(truck.c1, face.c1);
+  // The markings are road: 0 without vehicles.
+  const auto& right = boundary(sc.net, sim::MarkingType::kSolid, "E0");
+  int road = 0;
+  for (int row = kRoiTop; row < ids.rows; ++row) {
+    const auto us = crossings(sc.cam, right.polyline, row);
+    if (us.size() != 1 || us[0] < 0 || us[0] > ids.cols - 1) continue;
+    const int col = static_cast<int>(std::lround(us[0]));
+    EXPECT_EQ(free_ids.at<int>(row, col), 0) << "row " << row;
+    road += ids.at<int>(row, col) == 0;
+  }
+  EXPECT_GT(road, 10);
+  // Road centre 5 m ahead is 0 with the vehicles too.
+  const auto near_px = sc.cam.project(Eigen::Vector3d(sc.camX() + 6.0, -1.75, 0.0));
+  ASSERT_TRUE(near_px.has_value());
+  EXPECT_EQ(ids.at<int>(static_cast<int>(std::lround(near_px->y())),
+                        static_cast<int>(std::lround(near_px->x()))),
+            0);
+  // The centre line passes behind the truck: some of its rows belong to the truck.
+  const auto& centre = boundary(sc.net, sim::MarkingType::kCentre, "-E0");
+  int centre_hidden = 0;
+  for (int row = kRoiTop; row < ids.rows; ++row) {
+    const auto us = crossings(sc.cam, centre.polyline, row);
+    if (us.size() != 1 || us[0] < 0 || us[0] > ids.cols - 1) continue;
+    centre_hidden += ids.at<int>(row, static_cast<int>(std::lround(us[0]))) == kIdVehicleBase + 1;
+  }
+  EXPECT_GT(centre_hidden, 3) << "the truck (2.5 m wide, 1.75 m off the centre line) hides it";
+}
+
+// render() and renderIds() rasterise the same pixels: where the ID buffer shows the vehicle,
+// the frame differs from the frame without it, and nowhere else (no anti-aliasing on).
+TEST(RendererWorld, IdsAlignWithTheRenderedPixels) {
+  SignScene sc;
+  Renderer r(sc.cam.params());
+  r.setScene(sc.net, sim::MarkingStyle{}, 1);
+  sim::Lighting light;
+  light.shadows = false;  // a shadow would change road pixels outside the vehicle
+  std::vector<sim::VehicleState> vehicles = {
+      test::roadVehicle(sc.camX() + 15.0, -1.75, false, false, {0.9f, 0.1f, 0.1f})};
+  cv::Mat bare, with, ids;
+  r.render(sc.cam, light, bare);
+  bare = bare.clone();
+  r.render(sc.cam, light, vehicles, with);
+  r.renderIds(sc.cam, vehicles, ids);
+  int inside = 0, mismatch = 0;
+  for (int row = 0; row < ids.rows; ++row)
+    for (int col = 0; col < ids.cols; ++col) {
+      const bool vehicle = ids.at<int>(row, col) == kIdVehicleBase;
+      const bool changed = bare.at<cv::Vec3b>(row, col) != with.at<cv::Vec3b>(row, col);
+      inside += vehicle;
+      mismatch += vehicle != changed;
+    }
+  ASSERT_GT(inside, 1000);
+  // A vehicle pixel may by chance look like the road it hides; allow a few.
+  EXPECT_LE(mismatch, inside / 200) << mismatch << " of " << inside;
+}
+
+/// Mean grey of the ego lane's asphalt (the middle half between the right edge line and the
+/// centre line) over rows [row0, rows).
+double laneGrey(const cv::Mat& img, const sim::PinholeCamera& cam, const sim::RoadNetwork& net,
+                int row0) {
+  const auto& right = boundary(net, sim::MarkingType::kSolid, "E0");
+  const auto& centre = boundary(net, sim::MarkingType::kCentre, "-E0");
+  double sum = 0;
+  int n = 0;
+  for (int row = row0; row < img.rows; ++row) {
+    const auto ur = crossings(cam, right.polyline, row);
+    const auto uc = crossings(cam, centre.polyline, row);
+    if (uc.size() != 1) continue;
+    const double lo = ur.empty() ? img.cols - 1.0 : ur[0];
+    const double a0 = std::max(0.0, uc[0] + 0.25 * (lo - uc[0]));
+    const double a1 = std::min(img.cols - 1.0, uc[0] + 0.75 * (lo - uc[0]));
+    for (int col = static_cast<int>(std::ceil(a0)); col <= static_cast<int>(a1); ++col) {
+      sum += grey(img, row, col);
+      ++n;
+    }
+  }
+  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The road gets darker from day to overcast to dusk to night (lighting states built from the
+// Lighting fields); the night sky is dark.
+TEST(RendererLighting, RoadLuminanceOrderDayOvercastDuskNight) {
+  const sim::RoadNetwork net = test::straightRoad();
+  const sim::Lighting lights[] = {test::dayLight(), test::overcastLight(), test::duskLight(),
+                                  test::nightLight()};
+  double prev = 1e9;
+  for (const auto& l : lights) {
+    const Frame f = render(net, test::straightRoadPose(), {}, 1, l);
+    const double g = laneGrey(f.bgr, f.camera, net, kRoiTop);
+    RecordProperty("lane_grey_" + std::to_string(&l - lights), std::to_string(g));
+    EXPECT_LT(g, prev - 3.0) << "lighting " << (&l - lights);
+    prev = g;
+    if (&l == &lights[3]) {
+      EXPECT_LT(grey(f.bgr, 10, f.bgr.cols / 2), 20.0) << "night sky";
+    }
+  }
+}
+
+// Night: the low beams light the near road.
+TEST(RendererLighting, HeadlightsLightTheNearRoad) {
+  const sim::RoadNetwork net = test::straightRoad();
+  sim::Lighting night = test::nightLight();
+  night.headlight_intensity = 0.0;
+  const Frame dark = render(net, test::straightRoadPose(), {}, 1, night);
+  night.headlight_intensity = 1.0;
+  const Frame lit = render(net, test::straightRoadPose(), {}, 1, night);
+  const int row0 = lit.bgr.rows - 40;
+  const double g_dark = laneGrey(dark.bgr, dark.camera, net, row0);
+  const double g_lit = laneGrey(lit.bgr, lit.camera, net, row0);
+  RecordProperty("dark", std::to_string(g_dark));
+  RecordProperty("lit", std::to_string(g_lit));
+  EXPECT_GT(g_lit, g_dark + 15.0);
+  // The beams reach far less than the horizon: rows just under it stay dark.
+  EXPECT_LT(laneGrey(lit.bgr, lit.camera, net, kRoiTop), g_lit);
+}
+
+/// Michelson-like contrast of a sign's face against a ring of background pixels around its
+/// box: |mean face - mean background| / (mean face + mean background).
+double faceContrast(const cv::Mat& bgr, const cv::Mat& ids, int id) {
+  const IdBox b = idBox(ids, id);
+  EXPECT_GT(b.n, 0);
+  double face = 0, bg = 0;
+  int nf = 0, nb = 0;
+  const int m = std::max(3, (b.c1 - b.c0) / 2);
+  for (int row = std::max(0, b.r0 - m); row <= std::min(bgr.rows - 1, b.r1 + m); ++row)
+    for (int col = std::max(0, b.c0 - m); col <= std::min(bgr.cols - 1, b.c1 + m); ++col) {
+      const int v = ids.at<int>(row, col);
+      if (v == id) {
+        face += grey(bgr, row, col);
+        ++nf;
+      } else if (v == 0) {
+        bg += grey(bgr, row, col);
+        ++nb;
+      }
+    }
+  face /= std::max(nf, 1);
+  bg /= std::max(nb, 1);
+  return std::abs(face - bg) / (face + bg);
+}
+
+// Fog hides far signs: the contrast of a face against its background is lower at 60 m with fog
+// than without, and lower at 60 m than at 20 m in fog.
+TEST(RendererLighting, FogLowersTheContrastOfFarSigns) {
+  SignScene sc;
+  const sim::SignClass& square = classOf(sim::SignShape::kRectangle);
+  for (const double ahead : {20.0, 60.0}) {
+    sim::SignInstance s;
+    s.instance_id = static_cast<int>(ahead);
+    s.class_id = square.id;
+    s.face_centre_m = Eigen::Vector3d(sc.camX() + ahead, -4.5, 2.2);
+    s.facing_rad = M_PI;
+    s.face_size_m = 0.9;
+    sc.signs.push_back(s);
+  }
+  Renderer r(sc.cam.params());
+  r.setScene(sc.net, sim::MarkingStyle{}, 1);
+  r.setWorld(sim::Scenery{}, sc.signs);
+  cv::Mat ids, clear, fog;
+  r.renderIds(sc.cam, {}, ids);
+  sim::Lighting light;
+  r.render(sc.cam, light, clear);
+  clear = clear.clone();
+  light.fog_density = 0.03;
+  r.render(sc.cam, light, fog);
+  const double c20_clear = faceContrast(clear, ids, kIdSignBase + 20);
+  const double c60_clear = faceContrast(clear, ids, kIdSignBase + 60);
+  const double c20_fog = faceContrast(fog, ids, kIdSignBase + 20);
+  const double c60_fog = faceContrast(fog, ids, kIdSignBase + 60);
+  RecordProperty("contrast", std::to_string(c20_clear) + " " + std::to_string(c60_clear) + " " +
+                                 std::to_string(c20_fog) + " " + std::to_string(c60_fog));
+  EXPECT_GT(c60_clear, 0.1);
+  EXPECT_LT(c60_fog, 0.7 * c60_clear);
+  EXPECT_LT(c60_fog, 0.7 * c20_fog);
+}
+
+// Rain darkens the near road (wet asphalt) by day and under cloud.
+TEST(RendererLighting, RainDarkensTheRoad) {
+  const sim::RoadNetwork net = test::straightRoad();
+  for (sim::Lighting l : {test::dayLight(), test::overcastLight()}) {
+    const Frame dry = render(net, test::straightRoadPose(), {}, 1, l);
+    l.rain = 1.0;
+    const Frame wet = render(net, test::straightRoadPose(), {}, 1, l);
+    const int row0 = dry.bgr.rows - 50;
+    const double g_dry = laneGrey(dry.bgr, dry.camera, net, row0);
+    const double g_wet = laneGrey(wet.bgr, wet.camera, net, row0);
+    RecordProperty("dry_wet", std::to_string(g_dry) + " " + std::to_string(g_wet));
+    EXPECT_LT(g_wet, g_dry - 8.0);
+  }
+}
+
+// Inside a tunnel the sun does not reach the road, and the sky's light hardly: the road 10 m
+// ahead deep inside is much darker than the same road without the tunnel, in its shadow
+// range and beyond it (shadows on and off).
+TEST(RendererLighting, TunnelBlocksTheSun) {
+  const test::TownScene town = test::townScene(50.0, true);
+  sim::Scenery only_tunnel;
+  only_tunnel.tunnels = town.scenery.tunnels;  // x 120 .. 400
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(250.0));
+  Renderer r(cam.params());
+  r.setScene(town.net, sim::MarkingStyle{}, 1);
+  for (const bool shadows : {true, false}) {
+    sim::Lighting light;
+    light.shadows = shadows;
+    cv::Mat open, covered;
+    r.setWorld(sim::Scenery{}, {});
+    r.render(cam, light, open);
+    open = open.clone();
+    r.setWorld(only_tunnel, {});
+    r.render(cam, light, covered);
+    const double g_open = laneGrey(open, cam, town.net, open.rows - 40);
+    const double g_covered = laneGrey(covered, cam, town.net, covered.rows - 40);
+    RecordProperty(std::string("open_covered_") + (shadows ? "shadows" : "noshadows"),
+                   std::to_string(g_open) + " " + std::to_string(g_covered));
+    EXPECT_LT(g_covered, 0.7 * g_open) << (shadows ? "shadows on" : "shadows off");
+  }
+}
+
+// The full town (signs, traffic, scenery, a tunnel) renders byte-identically again, from the
+// same and from a new renderer, in every lighting variant, and so do the ids.
+TEST(RendererWorld, DeterministicWithWorldAndAllVariants) {
+  const test::TownScene town = test::townScene(50.0, true);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(90.0));
+  sim::Lighting rainy_night = test::nightLight();
+  rainy_night.rain = 0.7;
+  sim::Lighting foggy = test::dayLight();
+  foggy.fog_density = 0.01;
+  const std::vector<sim::Lighting> lights = {test::dayLight(), test::duskLight(), rainy_night,
+                                             foggy};
+  std::vector<cv::Mat> first;
+  cv::Mat ids_a, ids_b;
+  {
+    Renderer r(cam.params());
+    r.setScene(town.net, sim::MarkingStyle{}, 4);
+    r.setWorld(town.scenery, town.signs);
+    for (const auto& l : lights) {
+      cv::Mat a, b;
+      r.render(cam, l, town.vehicles, a);
+      a = a.clone();
+      r.render(cam, l, town.vehicles, b);
+      ASSERT_EQ(std::memcmp(a.data, b.data, a.total() * a.elemSize()), 0);
+      first.push_back(a);
+    }
+    r.renderIds(cam, town.vehicles, ids_a);
+  }
+  Renderer r(cam.params());
+  r.setScene(town.net, sim::MarkingStyle{}, 4);
+  r.setWorld(town.scenery, town.signs);
+  r.renderIds(cam, town.vehicles, ids_b);
+  EXPECT_EQ(std::memcmp(ids_a.data, ids_b.data, ids_a.total() * ids_a.elemSize()), 0);
+  for (size_t k = lights.size(); k-- > 0;) {  // other order: no state carried between frames
+    cv::Mat c;
+    r.render(cam, lights[k], town.vehicles, c);
+    EXPECT_EQ(std::memcmp(first[k].data, c.data, c.total() * c.elemSize()), 0) << "lighting " << k;
+  }
+  // Different views differ (the test would pass on a constant image otherwise).
+  EXPECT_NE(std::memcmp(first[0].data, first[1].data, first[0].total() * first[0].elemSize()), 0);
+}
+
+// A faded sign's colours are washed toward grey: its face is less saturated than a new one's.
+TEST(RendererWorld, FadedSignsAreLessSaturated) {
+  const sim::SignClass& red_circle =
+      classOf(sim::SignShape::kCircle, sim::SignFamily::kProhibition);
+  SignScene sc;
+  for (const double fade : {0.0, 1.0}) {
+    sim::SignInstance s;
+    s.instance_id = fade > 0 ? 2 : 1;
+    s.class_id = red_circle.id;
+    s.face_centre_m = Eigen::Vector3d(sc.camX() + 12.0, fade > 0 ? -5.5 : -4.3, 2.0);
+    s.facing_rad = M_PI;
+    s.face_size_m = 0.9;
+    s.fade = fade;
+    sc.signs.push_back(s);
+  }
+  Renderer r(sc.cam.params());
+  r.setScene(sc.net, sim::MarkingStyle{}, 1);
+  r.setWorld(sim::Scenery{}, sc.signs);
+  cv::Mat ids, bgr;
+  r.renderIds(sc.cam, {}, ids);
+  r.render(sc.cam, sim::Lighting{}, bgr);
+  double sat[2] = {0, 0};
+  for (const int id : {1, 2}) {
+    int n = 0;
+    for (int row = 0; row < ids.rows; ++row)
+      for (int col = 0; col < ids.cols; ++col)
+        if (ids.at<int>(row, col) == kIdSignBase + id) {
+          sat[id - 1] += maxChannel(bgr, row, col) - minChannel(bgr, row, col);
+          ++n;
+        }
+    ASSERT_GT(n, 200);
+    sat[id - 1] /= n;
+  }
+  EXPECT_LT(sat[1], 0.5 * sat[0]) << "saturation new " << sat[0] << " faded " << sat[1];
+}
+
+// The world renders through the multisampled target too, like the single-sample one.
+TEST(RendererWorld, MultisampledWorldMatchesSingleSample) {
+  const test::TownScene town = test::townScene(50.0);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  cv::Mat one, four;
+  for (const int samples : {1, 4}) {
+    RenderParams p;
+    p.msaa_samples = samples;
+    Renderer r(cam.params(), p);
+    r.setScene(town.net, sim::MarkingStyle{}, 1);
+    r.setWorld(town.scenery, town.signs);
+    r.render(cam, sim::Lighting{}, town.vehicles, samples == 1 ? one : four);
+  }
+  double sum = 0;
+  for (int row = 0; row < one.rows; ++row)
+    for (int col = 0; col < one.cols; ++col)
+      sum += std::abs(grey(one, row, col) - grey(four, row, col));
+  EXPECT_LT(sum / one.total(), 3.0);
+  EXPECT_GT(sum, 0.0);  // edges are anti-aliased
+}
+
+/// Median render() time of 200 frames of the town scene (20 signs, 30 vehicles, scenery) with
+/// the ego and the traffic moving, per configuration (ADES_RENDER_TIMING=1; skipped otherwise).
+TEST(RendererTiming, MedianOf200Frames) {
+  const char* only = std::getenv("ADES_RENDER_TIMING");  // 1, or the name of one configuration
+  if (!only) GTEST_SKIP() << "set ADES_RENDER_TIMING=1 to time";
+  const int frames = 200;
+  const test::TownScene town = test::townScene(50.0);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  struct Config {
+    const char* name;
+    bool world;
+    sim::Lighting light;
+    bool ids;
+  };
+  sim::Lighting noshadow = test::dayLight();
+  noshadow.shadows = false;
+  const std::vector<Config> configs = {{"no_world", false, test::dayLight(), false},
+                                       {"world_no_shadows", true, noshadow, false},
+                                       {"world_shadows", true, test::dayLight(), false},
+                                       {"night", true, test::nightLight(), false},
+                                       {"ids", true, test::dayLight(), true}};
+  for (const auto& cfg : configs) {
+    if (std::string(only) != "1" && std::string(only) != cfg.name) continue;
+    Renderer r(cam.params());
+    r.setScene(town.net, sim::MarkingStyle{}, 1);
+    if (cfg.world) r.setWorld(town.scenery, town.signs);
+    std::vector<sim::VehicleState> vehicles =
+        cfg.world ? town.vehicles : std::vector<sim::VehicleState>{};
+    cv::Mat out;
+    std::vector<double> ms, cpu;
+    const auto cpuMs = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+      return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+    };
+    for (int i = -5; i < frames; ++i) {  // 5 warm-up frames
+      const double t = std::max(i, 0);
+      cam.setVehiclePose(test::straightRoadPose(50.0 + 0.5 * t));
+      for (size_t k = 0; k < vehicles.size(); ++k)
+        vehicles[k].front_m.x() =
+            town.vehicles[k].front_m.x() + (vehicles[k].heading_rad == 0 ? 0.6 : -0.6) * t;
+      const double c0 = cpuMs();
+      const auto t0 = std::chrono::steady_clock::now();
+      if (cfg.ids)
+        r.renderIds(cam, vehicles, out);
+      else
+        r.render(cam, cfg.light, vehicles, out);
+      const auto t1 = std::chrono::steady_clock::now();
+      const double c1 = cpuMs();
+      if (i >= 0) {
+        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        cpu.push_back(c1 - c0);
+      }
+    }
+    std::sort(ms.begin(), ms.end());
+    std::sort(cpu.begin(), cpu.end());
+    const double median = ms[ms.size() / 2];
+    std::printf("render timing %-18s median %6.2f ms  p10 %6.2f  p90 %6.2f  cpu median %6.2f ms\n",
+                cfg.name, median, ms[ms.size() / 10], ms[ms.size() * 9 / 10], cpu[cpu.size() / 2]);
+    RecordProperty(std::string("median_ms_") + cfg.name, std::to_string(median));
+  }
 }
 
 }  // namespace

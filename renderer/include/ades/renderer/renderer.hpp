@@ -38,6 +38,34 @@ using sim::kIdSignBackBase;
 using sim::kIdSignBase;
 using sim::kIdVehicleBase;
 
+/// How render() uses the world and the Lighting fields (see scene_mesh.hpp for the geometry):
+/// - Surfaces: albedo x (ambient + sun_intensity max(n.sun, 0) sun visibility) x sun_colour, plus
+///   the local lights, times exposure; exponential fog (fog_density, plus 0.0015/m x rain) toward
+///   sky_horizon; tone curve linear up to 0.8; sRGB. Below the horizon the sun gives no light
+///   and the sky darkens to 5 % by -12 deg elevation.
+/// - Shadows (shadows && sun_intensity > 0): one 1024^2 sun depth map over the bounding sphere
+///   of the view frustum's first 120 m (about 18 cm texels), two bilinear PCF taps; casters are
+///   the scenery, tunnels, sign faces and posts, vehicles (as boxes). Outside that range the
+///   sun is blocked only inside tunnels.
+/// - Tunnels: under a tunnel ceiling there is no sky light and no sun; instead a warm
+///   0.32 x max(1, lamp_intensity) light (tunnel lamps burn day and night; they glow but are
+///   not evaluated one by one).
+/// - Headlights (headlight_intensity): two low beams 0.6 m below and 1.5 m ahead of the
+///   camera, +-0.7 m to the sides, axis 1.5 deg down with a cut-off above the horizontal (12 %
+///   spill), reaching about 60 m. Calibration: at exposure 1 and intensity 1 the road 5 m ahead
+///   is about as bright as the dusk preset's road (sRGB ~ 25-30), so a night preset wants an
+///   exposure of about 2-4 (or auto exposure). Other vehicles' lamps glow by the same intensity.
+/// - Street lamps (lamp_intensity): the 8 nearest lamp heads (ranked from 20 m ahead; the
+///   farthest fade out) light with 60 / d^2, mostly downward, within 40 m; their heads and lit
+///   building windows glow with lamp_intensity.
+/// - Retroreflection: sign faces and markings return retroreflection x headlight irradiance x
+///   (view . normal) (markings x 6) toward the camera.
+/// - Rain (0..1): wet asphalt (albedo down to 35 % in wet patches, a Fresnel sheen of the sky,
+///   vertical streaks of the sun and the lamps), darker markings and verges, and the veil.
+/// Cost at 512x288 on 2 llvmpipe threads (median, RendererTiming in
+/// tests/renderer/test_renderer.cpp): about 2 ms without a world, 4 ms for a town with 20 signs
+/// and 30 vehicles, 6 ms with its shadows. render() allocates nothing per frame once its output
+/// and its vehicle list have reached their sizes.
 class Renderer {
  public:
   /// Creates the offscreen context for frames of camera.width x camera.height. Throws

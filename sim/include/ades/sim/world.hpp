@@ -28,7 +28,7 @@ struct SignInstance {
   double facing_rad = 0.0;   ///< rad, CCW from +x: direction the face looks toward
   double face_size_m = 0.7;  ///< m, diameter / side / width (60, 70 or 90 cm standard)
   double fade = 0.0;         ///< 0..1, colours washed toward grey
-  double tilt_rad = 0.0;     ///< rad, rotation of the face about its normal
+  double tilt_rad = 0.0;     ///< rad, rotation about the normal, clockwise seen from the front
   bool has_post = true;      ///< a grey post from the ground to the face
   std::string edge_id;       ///< edge it was placed along (for reports)
 };
