@@ -26,6 +26,9 @@ scenery:
   tree_density: 0.6
 sensor:
   noise_sigma: 1
+# Regression thresholds, about 10% under what this scenario measured when they were set
+# (MHT recall 0.369, precision 0.37; see README, "Scenario library").
 expect:
-  lanes.mht.recall: {min: 0.3}
-  lanes.mht.precision: {min: 0.3}
+  lanes.mht.recall: {min: 0.33}
+  lanes.mht.precision: {min: 0.33}
+  signs_gt.views_counted: {min: 234}

@@ -35,6 +35,9 @@ sensor:
   noise_sigma: 2
   shot_noise: 1
   auto_exposure: true
+# Regression thresholds, about 10% under what this scenario measured when they were set
+# (MHT recall 0.446, precision 0.447; see README, "Scenario library").
 expect:
-  lanes.mht.recall: {min: 0.3}
-  lanes.mht.precision: {min: 0.3}
+  lanes.mht.recall: {min: 0.4}
+  lanes.mht.precision: {min: 0.4}
+  signs_gt.views_counted: {min: 232}

@@ -37,3 +37,4 @@ scenery:
 expect:
   lanes.mht.recall: {min: 0.95}
   lanes.mht.precision: {min: 0.95}
+  signs_gt.views_counted: {min: 216}

@@ -56,7 +56,7 @@ Lighting lightingPreset(const std::string& name) {
     l.sun_azimuth_deg = 260.0;
     l.sun_intensity = 0.6;
     l.ambient = 0.2;
-    l.exposure = 0.7;
+    l.exposure = 0.9;
     l.sky_zenith = {0.20f, 0.25f, 0.45f};
     l.sky_horizon = {0.95f, 0.60f, 0.35f};
     l.sun_colour = {1.0f, 0.62f, 0.32f};
@@ -72,7 +72,7 @@ Lighting lightingPreset(const std::string& name) {
     l.sun_azimuth_deg = 320.0;
     l.sun_intensity = 0.0;
     l.ambient = 0.03;
-    l.exposure = 2.0;
+    l.exposure = 1.6;
     l.sky_zenith = {0.005f, 0.008f, 0.02f};
     l.sky_horizon = {0.03f, 0.035f, 0.05f};
     l.sun_colour = {0.0f, 0.0f, 0.0f};

@@ -3,3 +3,5 @@ target_compile_definitions(test_cli PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
 add_dependencies(test_cli ades)
 
 ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABELS scenario)
+
+ades_add_test(test_world SOURCES test_world.cpp LIBS ades::harness opencv_imgproc)

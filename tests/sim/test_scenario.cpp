@@ -102,7 +102,8 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
 
 TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
-  ASSERT_EQ(sc.expectations.size(), 2u);
+  ASSERT_EQ(sc.expectations.size(), 3u);
+  EXPECT_EQ(sc.expectations[2].metric, "signs_gt.views_counted");
   EXPECT_EQ(sc.expectations[0].metric, "lanes.mht.recall");
   EXPECT_DOUBLE_EQ(sc.expectations[0].min, 0.95);
   EXPECT_TRUE(std::isinf(sc.expectations[0].max));
@@ -174,12 +175,16 @@ TEST_P(LibraryFile, LoadsAndStatesItsPurposeSignsAndThresholds) {
   const std::string text = readText(path);
   EXPECT_EQ(text.rfind("# ", 0), 0u);
   EXPECT_NE(text.find("What it is for"), std::string::npos);
-  // Lane thresholds only, for now.
+  // Every library scenario guards something; rates are bounded in [0, 1].
   ASSERT_FALSE(sc.expectations.empty());
   for (const Expectation& x : sc.expectations) {
-    EXPECT_EQ(x.metric.rfind("lanes.mht.", 0), 0u) << x.metric;
-    EXPECT_GE(x.min, 0.0) << x.metric;
-    EXPECT_LE(x.min, 1.0) << x.metric;
+    EXPECT_TRUE(std::isfinite(x.min) || std::isfinite(x.max)) << x.metric;
+    const bool rate = x.metric.find("recall") != std::string::npos ||
+                      x.metric.find("precision") != std::string::npos;
+    if (rate) {
+      EXPECT_GE(x.min, 0.0) << x.metric;
+      EXPECT_LE(x.min, 1.0) << x.metric;
+    }
   }
   // Signs of all four families: placed explicitly, or in the scatter's mix.
   std::set<SignFamily> families;
