@@ -54,7 +54,7 @@ BenchScene& fullScene() {
     sc.lighting.shadows = true;
     sc.traffic.vehicles_per_km = 30.0 / 4.0;  // 4 km of lanes: about 30 vehicles
     scene.world = std::make_unique<harness::ScenarioWorld>(sc);
-    sample(scene, 0, 1, 1);
+    sample(scene, 60, 1, 1);  // 2 s in: traffic is on the road
   }
   return scene;
 }

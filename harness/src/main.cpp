@@ -98,7 +98,7 @@ int stripCommand(const std::string& scenario_path, const std::string& out, long 
   const fs::path tmp = path.parent_path() / (path.stem().string() + ".partial.png");
   if (!cv::imwrite(tmp.string(), grid)) throw std::runtime_error("cannot write " + tmp.string());
   fs::rename(tmp, path);
-  std::cout << "wrote " << tiles.size() << " presets of frame " << frame << " to " << out << "\n";
+  std::cout << "wrote " << ades::sim::lightingPresetNames().size() << " presets of frame " << frame << " to " << out << "\n";
   return 0;
 }
 
