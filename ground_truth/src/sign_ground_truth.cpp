@@ -10,19 +10,6 @@
 namespace ades::ground_truth {
 namespace {
 
-// Unit axes of a face: "right" (the viewer's left, seen from the front) and up in the face
-// plane, and its outward normal. The renderer builds faces on the same axes, so a positive
-// tilt turns a sign clockwise as seen from the front.
-void faceAxes(const sim::SignInstance& s, Eigen::Vector3d& right, Eigen::Vector3d& up,
-              Eigen::Vector3d& normal) {
-  normal = Eigen::Vector3d(std::cos(s.facing_rad), std::sin(s.facing_rad), 0.0);
-  const Eigen::Vector3d r0(std::sin(s.facing_rad), -std::cos(s.facing_rad), 0.0);
-  const Eigen::Vector3d u0(0.0, 0.0, 1.0);
-  const double c = std::cos(s.tilt_rad), t = std::sin(s.tilt_rad);
-  right = c * r0 + t * u0;
-  up = -t * r0 + c * u0;
-}
-
 double polygonArea(const std::vector<cv::Point2d>& poly) {
   double a = 0.0;
   for (size_t i = 0; i < poly.size(); ++i) {
@@ -34,8 +21,8 @@ double polygonArea(const std::vector<cv::Point2d>& poly) {
 }
 
 // Sutherland-Hodgman clip of a polygon to the frame's pixel area.
-std::vector<cv::Point2d> clipToRect(std::vector<cv::Point2d> poly, double x0, double y0,
-                                    double x1, double y1) {
+std::vector<cv::Point2d> clipToRect(std::vector<cv::Point2d> poly, double x0, double y0, double x1,
+                                    double y1) {
   auto clipEdge = [&](auto inside, auto intersect) {
     std::vector<cv::Point2d> out;
     for (size_t i = 0; i < poly.size(); ++i) {
@@ -86,11 +73,10 @@ std::vector<cv::Point2d> projectSignFace(const sim::SignInstance& sign,
   const sim::SignClass* cls = sim::findSignClass(sign.class_id);
   const sim::SignShape shape = cls ? cls->shape : sim::SignShape::kRectangle;
   Eigen::Vector3d right, up, normal;
-  faceAxes(sign, right, up, normal);
+  sim::signFaceAxes(sign, right, up, normal);
   std::vector<cv::Point2d> out;
   for (const auto& v : sim::signOutline(shape)) {
-    const Eigen::Vector3d w =
-        sign.face_centre_m + sign.face_size_m * (v[0] * right + v[1] * up);
+    const Eigen::Vector3d w = sign.face_centre_m + sign.face_size_m * (v[0] * right + v[1] * up);
     const auto uv = camera.project(w, near_m);
     if (!uv) return {};
     out.emplace_back(uv->x(), uv->y());
@@ -101,8 +87,8 @@ std::vector<cv::Point2d> projectSignFace(const sim::SignInstance& sign,
 std::vector<SignGt> computeSignGroundTruth(const std::vector<sim::SignInstance>& signs,
                                            const sim::PinholeCamera& camera, const cv::Mat& ids,
                                            const SignGtParams& p) {
-  CV_Assert(ids.empty() || (ids.type() == CV_32SC1 && ids.rows == camera.height() &&
-                            ids.cols == camera.width()));
+  CV_Assert(ids.empty() ||
+            (ids.type() == CV_32SC1 && ids.rows == camera.height() && ids.cols == camera.width()));
   const double x0 = -0.5, y0 = -0.5, x1 = camera.width() - 0.5, y1 = camera.height() - 0.5;
   std::vector<SignGt> out;
   for (const auto& s : signs) {
@@ -110,7 +96,7 @@ std::vector<SignGt> computeSignGroundTruth(const std::vector<sim::SignInstance>&
     const double dist = to_cam.norm();
     if (dist > p.max_distance_m) continue;
     Eigen::Vector3d right, up, normal;
-    faceAxes(s, right, up, normal);
+    sim::signFaceAxes(s, right, up, normal);
     if (normal.dot(to_cam) <= 0.0) continue;  // seen from behind or edge-on
     const auto poly = projectSignFace(s, camera, p.near_m);
     if (poly.size() < 3) continue;
@@ -127,8 +113,8 @@ std::vector<SignGt> computeSignGroundTruth(const std::vector<sim::SignInstance>&
     g.bbox_unclipped = boundsOf(poly);
     g.bbox = boundsOf(clipped);
     const auto c = camera.project(s.face_centre_m, p.near_m);
-    g.centre = c ? cv::Point2d(c->x(), c->y()) : cv::Point2d(g.bbox.x + g.bbox.width / 2,
-                                                             g.bbox.y + g.bbox.height / 2);
+    g.centre = c ? cv::Point2d(c->x(), c->y())
+                 : cv::Point2d(g.bbox.x + g.bbox.width / 2, g.bbox.y + g.bbox.height / 2);
     g.diameter_px = std::max(g.bbox_unclipped.width, g.bbox_unclipped.height);
     g.distance_m = dist;
     if (ids.empty()) {

@@ -914,16 +914,6 @@ SceneMesh buildSceneMesh(const sim::RoadNetwork& net, const sim::MarkingStyle& s
   return mesh;
 }
 
-void signFaceAxes(const sim::SignInstance& sign, Eigen::Vector3d& right, Eigen::Vector3d& up,
-                  Eigen::Vector3d& normal) {
-  normal = Eigen::Vector3d(std::cos(sign.facing_rad), std::sin(sign.facing_rad), 0.0);
-  const Eigen::Vector3d r0(std::sin(sign.facing_rad), -std::cos(sign.facing_rad), 0.0);
-  const Eigen::Vector3d u0(0.0, 0.0, 1.0);
-  const double c = std::cos(sign.tilt_rad), t = std::sin(sign.tilt_rad);
-  right = c * r0 + t * u0;
-  up = -t * r0 + c * u0;
-}
-
 WorldMesh buildWorldMesh(const sim::Scenery& scenery, const std::vector<sim::SignInstance>& signs,
                          const Eigen::Vector3d& origin,
                          const std::vector<Eigen::Vector3d>& ground_points) {

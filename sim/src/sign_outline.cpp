@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "ades/sim/sign_catalog.hpp"
+#include "ades/sim/world.hpp"
 
 namespace ades::sim {
 
@@ -33,6 +34,16 @@ std::vector<std::array<double, 2>> signOutline(SignShape shape) {
       break;
   }
   return o;
+}
+
+void signFaceAxes(const SignInstance& sign, Eigen::Vector3d& right, Eigen::Vector3d& up,
+                  Eigen::Vector3d& normal) {
+  normal = Eigen::Vector3d(std::cos(sign.facing_rad), std::sin(sign.facing_rad), 0.0);
+  const Eigen::Vector3d r0(std::sin(sign.facing_rad), -std::cos(sign.facing_rad), 0.0);
+  const Eigen::Vector3d u0(0.0, 0.0, 1.0);
+  const double c = std::cos(sign.tilt_rad), t = std::sin(sign.tilt_rad);
+  right = c * r0 + t * u0;
+  up = -t * r0 + c * u0;
 }
 
 }  // namespace ades::sim

@@ -129,12 +129,8 @@ inline constexpr double kWorldChunkM = 32.0;  ///< m, side of the world mesh's c
 inline constexpr float kSignBackOffsetM = 0.01f;  ///< m, back plate behind the face
 inline constexpr float kSignPostSizeM = 0.06f;    ///< m, square post section
 inline constexpr float kTunnelWallM = 0.6f;       ///< m, wall and roof thickness
-/// Face axes of a sign, as ground truth projects it (ground_truth/sign_ground_truth.cpp):
-/// normal = (cos facing, sin facing, 0); right0 = (sin facing, -cos facing, 0) (the viewer's
-/// left), up0 = z; right and up are right0 and up0 turned by tilt_rad (from right0 toward up0).
-/// The outline point (x, y) of sim::signOutline lies at face_centre_m + size (x right + y up).
-void signFaceAxes(const sim::SignInstance& sign, Eigen::Vector3d& right, Eigen::Vector3d& up,
-                  Eigen::Vector3d& normal);
+/// The face axes shared with ground truth (sim/world.hpp).
+using sim::signFaceAxes;
 
 /// The static world relative to origin:
 /// - Signs: the face is the class's outline (sim::signOutline; an unknown class is a rectangle)

@@ -33,6 +33,13 @@ struct SignInstance {
   std::string edge_id;       ///< edge it was placed along (for reports)
 };
 
+/// Unit axes of a sign's face: "right" (the viewer's left, seen from the front; kept so that a
+/// positive tilt turns the face clockwise as seen from the front) and up in the face plane,
+/// and the outward normal. The renderer builds faces on these axes and ground truth projects
+/// the outline on them, so both agree.
+void signFaceAxes(const SignInstance& sign, Eigen::Vector3d& right, Eigen::Vector3d& up,
+                  Eigen::Vector3d& normal);
+
 /// Another road user at one time.
 struct VehicleState {
   std::string id;
