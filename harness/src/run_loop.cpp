@@ -20,8 +20,9 @@
 
 #include "ades/ground_truth/lane_ground_truth.hpp"
 #include "ades/ground_truth/sign_ground_truth.hpp"
-#include "ades/pipeline/lane_detection.hpp"
 #include "ades/harness/scenario_world.hpp"
+#include "ades/pipeline/lane_detection.hpp"
+#include "ades/sim/sign_catalog.hpp"
 
 namespace fs = std::filesystem;
 
@@ -79,6 +80,34 @@ void drawLine(cv::Mat& img, const pipeline::PolarLine& l, const pipeline::PolarF
   cv::Point2d a, b;
   if (pipeline::clipToRows(l, f, top, img.rows - 1, img.cols, a, b))
     cv::line(img, a, b, colour, thickness, cv::LINE_AA);
+}
+
+nlohmann::json groundTruthJson(long k, double time_s,
+                               const std::vector<ground_truth::LaneBoundaryGt>& lanes,
+                               const std::vector<ground_truth::SignGt>& signs) {
+  nlohmann::json lj = nlohmann::json::array(), sj = nlohmann::json::array();
+  for (const auto& g : lanes)
+    lj.push_back({{"id", g.boundary_id},
+                  {"type", sim::toString(g.type)},
+                  {"colour", g.colour},
+                  {"r", g.line.r},
+                  {"theta_deg", g.line.theta_deg},
+                  {"visible_fraction", g.visible_fraction},
+                  {"bounds_ego", g.bounds_ego}});
+  for (const auto& g : signs) {
+    const sim::SignClass* c = sim::findSignClass(g.class_id);
+    sj.push_back({{"instance", g.instance_id},
+                  {"class_id", g.class_id},
+                  {"class", c ? c->key : std::string()},
+                  {"shape", sim::toString(g.shape)},
+                  {"bbox", {g.bbox.x, g.bbox.y, g.bbox.width, g.bbox.height}},
+                  {"centre", {g.centre.x, g.centre.y}},
+                  {"diameter_px", g.diameter_px},
+                  {"distance_m", g.distance_m},
+                  {"visible_fraction", g.visible_fraction},
+                  {"counted", g.counted}});
+  }
+  return {{"frame", k}, {"time_s", time_s}, {"lanes", lj}, {"signs", sj}};
 }
 
 void drawSignBoxes(cv::Mat& img, const std::vector<ground_truth::SignGt>& signs) {
@@ -254,6 +283,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
       throw std::runtime_error("cannot open a video writer for " + video_tmp.string());
   }
 
+  std::ostringstream gt_lines;  // ground_truth.jsonl: one JSON object per frame
   std::ostringstream csv;
   csv << std::setprecision(10);
   csv << "frame,time_s,x_m,y_m,z_m,heading_rad,speed_mps,lane_id,lane_index,lateral_offset_m,"
@@ -324,6 +354,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
         << rc.lanes.size() << ',' << scl.tp << ',' << scl.fn << ',' << scl.fp << ','
         << vehicles.size() << ',' << sign_gt.size() << ',' << signs_counted << '\n';
 
+    if (opt.write_outputs) gt_lines << groundTruthJson(k, pose.time_s, gt, sign_gt).dump() << '\n';
     if (!opt.png_dir.empty() && k % std::max(1L, opt.png_every) == 0)
       writeInspectionPngs(opt.png_dir, k, frame, ids, gt, sign_gt, roi_top);
 
@@ -368,6 +399,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   }
   if (opt.write_outputs) {
     writeAtomically(out_dir / "frames.csv", csv.str());
+    writeAtomically(out_dir / "ground_truth.jsonl", gt_lines.str());
     writeAtomically(out_dir / "metrics.json", res.metrics_json);
   }
   return res;

@@ -96,6 +96,22 @@ TEST(Cli, ShortRunWritesCompleteOutputs) {
   while (std::getline(csv, line)) ++lines;
   EXPECT_EQ(lines, 41);  // header + one row per frame
   EXPECT_GT(fs::file_size(out / "video.mp4"), 1000u);
+  std::ifstream gt(out / "ground_truth.jsonl");
+  int gt_lines = 0;
+  bool saw_sign = false;
+  while (std::getline(gt, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["frame"], gt_lines);
+    EXPECT_EQ(j["lanes"].size(), 3u);  // straight_day: two edge lines and the centre line
+    for (const auto& sgn : j["signs"]) {
+      saw_sign = true;
+      EXPECT_EQ(sgn["bbox"].size(), 4u);
+      EXPECT_TRUE(sgn["counted"].is_boolean());
+    }
+    ++gt_lines;
+  }
+  EXPECT_EQ(gt_lines, 40);
+  EXPECT_TRUE(saw_sign);
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().string().find("partial"), std::string::npos) << e.path();
 }

@@ -105,8 +105,22 @@ double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
 
 // The ID-mask box of each sign matches its ground-truth box, near (20 m) and far (60 m).
 // At 60 m a 0.9 m face is 6.5 px across and pixel-centre sampling alone costs IoU 0.7-0.8.
+void checkSignBoxes(int scale, double min_iou_far);
+
 TEST(World, SignIdMaskMatchesGroundTruthBox) {
+  checkSignBoxes(1, 0.0);
+}
+
+// The same view rendered at 4x the resolution (same field of view): the mask then resolves a
+// quarter of a frame pixel, and the boxes agree with IoU >= 0.9 at 60 m too.
+TEST(World, SignIdMaskMatchesGroundTruthBoxAt4x) {
+  checkSignBoxes(4, 0.9);
+}
+
+void checkSignBoxes(int scale, double min_iou_far) {
   sim::Scenario sc = plainStraight();
+  sc.camera.width *= scale;
+  sc.camera.height *= scale;
   for (double ahead : {20.0, 60.0}) {
     sim::SignPlacement p;
     p.class_key = sim::signCatalog().front().key;
@@ -133,9 +147,11 @@ TEST(World, SignIdMaskMatchesGroundTruthBox) {
     EXPECT_EQ((px & grown).area(), px.area()) << px << " vs " << g.bbox;
     EXPECT_EQ((px & shrunk).area(), shrunk.area()) << px << " vs " << g.bbox;
     // Near signs are many pixels across, so the boxes agree closely.
-    if (g.distance_m < 30) {
-      EXPECT_GE(iou(px, g.bbox), 0.9) << px << " vs " << g.bbox;
-    }
+    const double min_iou = g.distance_m < 30 ? 0.9 : min_iou_far;
+    EXPECT_GE(iou(px, g.bbox), min_iou) << px << " vs " << g.bbox << " at " << g.distance_m;
+    ::testing::Test::RecordProperty(
+        "iou_" + std::to_string(scale) + "x_" + std::to_string(int(g.distance_m)),
+        std::to_string(iou(px, g.bbox)));
     EXPECT_GT(g.visible_fraction, 0.8);
   }
 }
