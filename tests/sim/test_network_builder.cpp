@@ -11,28 +11,14 @@
 
 #include "ades/sim/sumo_session.hpp"
 
+#include "temp_dir.hpp"
+
 namespace ades::sim {
 namespace {
 
 const std::string kNetworks = std::string(ADES_TEST_DATA_DIR) + "/networks/";
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/ades_network_builder_XXXXXX";
-    const char* p = ::mkdtemp(tmpl);
-    if (p == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = p;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using test::TempDir;
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);

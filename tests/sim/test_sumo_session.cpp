@@ -15,6 +15,8 @@
 
 #include "ades/sim/network_builder.hpp"
 
+#include "temp_dir.hpp"
+
 namespace ades::sim {
 namespace {
 
@@ -22,23 +24,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kFrame = 1.0 / 29.97;  // s, one video frame
 const std::string kNetworks = std::string(ADES_TEST_DATA_DIR) + "/networks/";
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/ades_sumo_session_XXXXXX";
-    const char* p = ::mkdtemp(tmpl);
-    if (p == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = p;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using test::TempDir;
 
 /// Builds tests/sim/data/networks/<name>.{nod,edg}.xml into a fresh temp dir.
 class Net {

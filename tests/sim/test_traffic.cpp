@@ -17,29 +17,15 @@
 #include "ades/sim/network_builder.hpp"
 #include "ades/sim/sumo_session.hpp"
 
+#include "temp_dir.hpp"
+
 namespace ades::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFrame = 1.0 / 29.97;  // s, one video frame
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/ades_traffic_XXXXXX";
-    const char* p = ::mkdtemp(tmpl);
-    if (p == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = p;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using test::TempDir;
 
 /// netgenerate grid: 4 x 4 junctions 150 m apart (A0..D3), two 3.2 m lanes per direction.
 /// Edges are named by their junctions: A0B0 runs east along y = 0, A0A1 north along x = 0.
