@@ -672,6 +672,21 @@ void addLamp(ObjectBuilder& b, double x, double y0, double y1, double z0, double
             Vec3(x > -0.5 ? 1.0 : -1.0, 0.0, 0.0), s);
 }
 
+// Lamp lenses shared by cars and trucks: glowing at night (negative material slot).
+Style headlampStyle() {
+  Style s;
+  s.albedo = kHeadlamp;
+  s.material = {0.0f, 0.5f, -1.0f, 0.0f};
+  return s;
+}
+
+Style taillampStyle() {
+  Style s;
+  s.albedo = kTaillamp;
+  s.material = {0.0f, 0.3f, -0.7f, 0.0f};
+  return s;
+}
+
 void addCar(ObjectBuilder& b) {
   Style body;
   body.albedo = kWhite;
@@ -699,12 +714,7 @@ void addCar(ObjectBuilder& b) {
       const double y0 = side * 0.5, y1 = side * 0.39;
       addWheel(b, x, 0.072, 0.215, std::min(y0, y1), std::max(y0, y1), tyre);
     }
-  Style head;
-  head.albedo = kHeadlamp;
-  head.material = {0.0f, 0.5f, -1.0f, 0.0f};
-  Style tail;
-  tail.albedo = kTaillamp;
-  tail.material = {0.0f, 0.3f, -0.7f, 0.0f};
+  const Style head = headlampStyle(), tail = taillampStyle();
   for (const double side : {-1.0, 1.0}) {
     const double ya = side * 0.27, yb = side * 0.45;
     addLamp(b, 0.002, ya, yb, 0.33, 0.40, head);
@@ -739,12 +749,7 @@ void addTruck(ObjectBuilder& b) {
       const double y0 = side * 0.5, y1 = side * 0.38;
       addWheel(b, x, 0.042, 0.145, std::min(y0, y1), std::max(y0, y1), tyre);
     }
-  Style head;
-  head.albedo = kHeadlamp;
-  head.material = {0.0f, 0.5f, -1.0f, 0.0f};
-  Style tail;
-  tail.albedo = kTaillamp;
-  tail.material = {0.0f, 0.3f, -0.7f, 0.0f};
+  const Style head = headlampStyle(), tail = taillampStyle();
   for (const double side : {-1.0, 1.0}) {
     const double ya = side * 0.30, yb = side * 0.45;
     addLamp(b, 0.002, ya, yb, 0.20, 0.27, head);
