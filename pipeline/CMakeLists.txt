@@ -2,6 +2,11 @@ add_library(ades_pipeline
   src/polar_line.cpp
   src/lane_detection.cpp
   src/hough_accumulator.cpp
+  src/sign_types.cpp
+  src/sign_binarization.cpp
+  src/sign_detection.cpp
+  src/sign_extraction.cpp
+  src/sign_peers.cpp
 )
 add_library(ades::pipeline ALIAS ades_pipeline)
 target_include_directories(ades_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

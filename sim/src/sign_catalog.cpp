@@ -47,17 +47,18 @@ const char* toString(SignShape s) {
 namespace {
 
 SignClass warning(int id, const char* key, const char* code, const char* name) {
-  return {id, key, code, name, SignFamily::kWarning, SignShape::kTriangle};
+  return {id, key, code, name, SignFamily::kWarning, SignShape::kTriangle, true};
 }
 SignClass prohibition(int id, const char* key, const char* code, const char* name) {
-  return {id, key, code, name, SignFamily::kProhibition, SignShape::kCircle};
+  const bool red_rim = id != 111 && id != 116 && id != 117 && id != 120;
+  return {id, key, code, name, SignFamily::kProhibition, SignShape::kCircle, red_rim};
 }
 SignClass regulatory(int id, const char* key, const char* code, const char* name,
                      SignShape shape = SignShape::kCircle) {
-  return {id, key, code, name, SignFamily::kRegulatory, shape};
+  return {id, key, code, name, SignFamily::kRegulatory, shape, false};
 }
 SignClass informational(int id, const char* key, const char* code, const char* name) {
-  return {id, key, code, name, SignFamily::kInformational, SignShape::kRectangle};
+  return {id, key, code, name, SignFamily::kInformational, SignShape::kRectangle, false};
 }
 
 }  // namespace

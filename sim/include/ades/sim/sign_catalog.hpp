@@ -20,6 +20,10 @@ struct SignClass {
   std::string name;     ///< readable English name
   SignFamily family = SignFamily::kWarning;
   SignShape shape = SignShape::kTriangle;
+  /// A red border around a white ground: what the thesis' detector looks for (Section 4.1.1).
+  /// All warning triangles and the prohibition circles except no entry (red disc), no
+  /// parking / no stopping (blue ground) and end of restrictions (no red).
+  bool red_rim = false;
 };
 
 /// Outline of a face of the given shape in face coordinates: x right, y up, centred, in units

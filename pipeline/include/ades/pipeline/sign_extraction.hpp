@@ -1,0 +1,63 @@
+#pragma once
+/// Thesis Sections 4.1.4-4.1.6: brightness correction of the sign crop, the generic colour
+/// labeler (RGB and HSL), and extraction of the 64x64 binary interior that Chapter 5
+/// classifies.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ades/pipeline/sign_types.hpp"
+
+namespace ades::pipeline {
+
+// --- 4.1.4 Brightness correction -------------------------------------------------------------
+
+struct BrightnessParams {
+  double target_luminance = 0.5;  ///< 0..1, the crop is scaled toward this mean (ours)
+  double max_gain = 4.0;          ///< largest gain applied (ours)
+};
+
+/// Corrects a BGR crop's brightness from the frame's Eq. 4.3 luminance l_mean (0..1), so the
+/// histogram is not computed again (4.1.4).
+void correctBrightness(const cv::Mat& bgr, double l_mean, cv::Mat& out,
+                       const BrightnessParams& p = {});
+
+// --- 4.1.5 Generic colour labeler ------------------------------------------------------------
+
+enum class LabelSpace { kRgb, kHsl };
+
+/// HSL of one BGR pixel on the labeler's scale: h in 0..180 (degrees / 2), s and l in 0..1.
+cv::Vec3d bgrToHsl(const cv::Vec3b& bgr);
+
+/// Figure 4.13: |ΔR| + |ΔG| + |ΔB|.
+double rgbLabelDistance(const cv::Vec3b& bgr, const cv::Vec3b& target_bgr);
+/// Figure 4.14: |ΔH mod 180| + 180·|ΔS| + 180·|ΔL| (h, s, l as from bgrToHsl).
+double hslLabelDistance(const cv::Vec3d& hsl, const cv::Vec3d& target_hsl);
+
+/// Labels each pixel with the index of its nearest target colour (CV_8UC1), Figures 4.13 and
+/// 4.14. Targets are BGR; for kHsl they are converted with bgrToHsl.
+void labelColours(const cv::Mat& bgr, const std::vector<cv::Vec3b>& targets_bgr, cv::Mat& labels,
+                  LabelSpace space = LabelSpace::kRgb);
+
+// --- 4.1.6 Sign extraction -------------------------------------------------------------------
+
+struct ExtractionParams {
+  int crop_size = 64;             ///< px, the sub-frame size (4.1.4, Chapter 5)
+  int circle_mask_radius = 24;    ///< px, interior kept for circles (4.1.6)
+  LabelSpace space = LabelSpace::kRgb;  ///< white / non-white labelling (4.1.5)
+  BrightnessParams brightness;
+  double max_centre_filled = 0.5;  ///< sanity check: share of the centre the fill may reach
+};
+
+/// The triangle mask of Figure 4.16 in crop pixels (crop_size square, vertex up).
+std::vector<cv::Point> triangleMask(const ExtractionParams& p = {});
+
+/// Cuts the sign's box out of the frame, resizes it to crop_size, corrects its brightness,
+/// labels white / non-white, flood-fills the non-white surround from the corner (with the
+/// check that the centre survived) and keeps the circle or triangle interior. Returns false
+/// (and leaves interior empty) when the box is empty or the sanity check fails.
+/// interior: CV_8UC1 crop_size square, 0 black, 255 white.
+bool extractSign(const cv::Mat& bgr, const cv::Rect2d& bbox, SignShape shape, double l_mean,
+                 cv::Mat& interior, const ExtractionParams& p = {});
+
+}  // namespace ades::pipeline
