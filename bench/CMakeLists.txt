@@ -3,6 +3,8 @@ add_executable(ades_bench
   bench_scene.cpp
   bench_lanes.cpp
   bench_render.cpp
+  bench_signs.cpp
+  bench_sign_peers.cpp
 )
 target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
   benchmark::benchmark benchmark::benchmark_main)

@@ -1,6 +1,8 @@
 add_library(ades_harness
   src/run_loop.cpp
   src/scenario_world.cpp
+  src/detect.cpp
+  src/sign_tables.cpp
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,3 +1,3 @@
 ades_add_test(test_ground_truth
-  SOURCES test_lane_ground_truth.cpp test_lane_scoring.cpp test_sign_ground_truth.cpp
+  SOURCES test_lane_ground_truth.cpp test_lane_scoring.cpp test_sign_ground_truth.cpp test_sign_scoring.cpp
   LIBS ades::ground_truth)

@@ -5,3 +5,7 @@ add_dependencies(test_cli ades)
 ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABELS scenario)
 
 ades_add_test(test_world SOURCES test_world.cpp LIBS ades::harness opencv_imgproc)
+
+ades_add_test(test_detect SOURCES test_detect.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
+target_compile_definitions(test_detect PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
+add_dependencies(test_detect ades)

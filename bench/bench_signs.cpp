@@ -1,0 +1,2 @@
+// Placeholder: benchmarks are being written (issue 4).
+#include <benchmark/benchmark.h>

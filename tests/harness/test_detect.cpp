@@ -1,0 +1,2 @@
+// Placeholder: tests are being written (issue 4).
+#include <gtest/gtest.h>
