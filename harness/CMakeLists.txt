@@ -12,3 +12,4 @@ target_link_libraries(ades_harness
 
 add_executable(ades src/main.cpp)
 target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
+target_compile_definitions(ades PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}")

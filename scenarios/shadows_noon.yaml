@@ -22,8 +22,9 @@ signs:
   - {class: stop, edge: E0, pos_m: 220, side: left}
   - {class: parking, edge: E0, pos_m: 290}
 scatter:
-  spacing_m: 70
+  spacing_m: 25
   left_fraction: 0.3
+  mix: {prohibition: 3, warning: 3, regulatory: 1, informational: 1}
 scenery:
   building_density: 0.9
   tree_density: 0.9

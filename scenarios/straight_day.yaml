@@ -25,9 +25,12 @@ signs:
   - {class: parking, edge: E0, pos_m: 250, side: left}
   - {class: stop, edge: E0, pos_m: 330}
   - {class: speed_limit_50, edge: "-E0", pos_m: 1650}  # for oncoming traffic: seen edge-on
+# Dense scatter, weighted to the detector's targets (red-rimmed circles and triangles), so the
+# sign scores rest on some twenty target signs rather than three.
 scatter:
-  spacing_m: 90
-  left_fraction: 0.2
+  spacing_m: 25
+  left_fraction: 0.25
+  mix: {prohibition: 3, warning: 3, regulatory: 1, informational: 1}
 scenery:
   building_density: 0.3
   tree_density: 0.25

@@ -7,13 +7,17 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ades/harness/detect.hpp"
 #include "ades/harness/run_loop.hpp"
 #include "ades/harness/scenario_world.hpp"
+#include "ades/harness/sign_tables.hpp"
 #include "ades/renderer/renderer.hpp"
 #include "ades/renderer/sign_textures.hpp"
+#include "ades/sim/environment.hpp"
 #include "ades/sim/network_builder.hpp"
 #include "ades/sim/scenario.hpp"
 #include "ades/sim/sign_catalog.hpp"
@@ -98,7 +102,8 @@ int stripCommand(const std::string& scenario_path, const std::string& out, long 
   const fs::path tmp = path.parent_path() / (path.stem().string() + ".partial.png");
   if (!cv::imwrite(tmp.string(), grid)) throw std::runtime_error("cannot write " + tmp.string());
   fs::rename(tmp, path);
-  std::cout << "wrote " << ades::sim::lightingPresetNames().size() << " presets of frame " << frame << " to " << out << "\n";
+  std::cout << "wrote " << ades::sim::lightingPresetNames().size() << " presets of frame " << frame
+            << " to " << out << "\n";
   return 0;
 }
 
@@ -179,6 +184,82 @@ int main(int argc, char** argv) {
   strip->add_option("--frame", strip_frame, "Frame of the drive to show (default 60)")
       ->check(CLI::NonNegativeNumber);
 
+  ades::harness::DetectOptions detect_opt;
+  bool detect_quiet = false;
+  CLI::App* detect = app.add_subcommand(
+      "detect",
+      "Run a sign detector on real footage at any resolution. INPUT is a video (anything "
+      "OpenCV reads: .mp4, .avi, .mkv, .mov, ...; a sequence, tracks carry over), one image, or "
+      "a folder of images (.png .jpg .jpeg .ppm .bmp .tif .tiff .webp, sorted by name; each "
+      "image on its own, the detector is reset before each). Writes OUT/signs.json (one entry "
+      "per image or frame: file, [frame,] width, height, signs: bbox [x,y,w,h] in input pixels, "
+      "shape circle|triangle, class null, score = radial symmetry score / maximum (36 circle, "
+      "27 triangle) in 0..1 or null (peer), track_id (videos)) and OUT/summary.json (counts, "
+      "skipped files with reasons, timing, evaluation). With --gt (GTSDB gt.txt: "
+      "file;left;top;right;bottom;classId, right/bottom inclusive) scores red-rimmed signs: "
+      "circles = classes 0-5,7-10,15,16, "
+      "triangles = 11,18-31, others don't care; images not listed have no signs. Unreadable "
+      "images in a folder are skipped with a warning. Exit codes: 0 ok, 1 failed (e.g. an "
+      "output cannot be written), 2 bad input (missing or unreadable input, nothing readable, "
+      "malformed gt line, bad option).");
+  detect->add_option("input", detect_opt.input, "Video file, image file or folder of images")
+      ->required();
+  detect->add_option("--out", detect_opt.out_dir, "Output folder")->required();
+  detect->add_option("--detector", detect_opt.detector, "ga (thesis, default) or peer")
+      ->check(CLI::IsMember({"ga", "peer"}));
+  detect->add_option("--seed", detect_opt.seed, "GA seed (default 0)");
+  detect->add_option("--frames", detect_opt.max_frames, "Read at most N frames (or images)")
+      ->check(CLI::NonNegativeNumber);
+  detect->add_option("--gt", detect_opt.gt_file, "GTSDB gt.txt to evaluate against")
+      ->check(CLI::ExistingFile);
+  detect->add_option("--min-iou", detect_opt.min_iou, "Evaluation IoU threshold (default 0.5)")
+      ->check(CLI::Range(0.01, 1.0));
+  detect->add_flag("--annotate", detect_opt.annotate,
+                   "Also write OUT/annotated/: STEM.png per image, or STEM.mp4 for a video");
+  detect->add_flag("-q,--quiet", detect_quiet, "No progress output on stderr");
+
+  CLI::App* bench = app.add_subcommand(
+      "bench",
+      "Studies that regenerate the thesis' tables and sweeps on rendered scenarios, every "
+      "detector variant on the same frames, scored like `ades run`.");
+  bench->require_subcommand(1);
+  ades::harness::Chapter4TableOptions tables_opt;
+  int chapter = 4;
+  bool bench_quiet = false;
+  CLI::App* tables = bench->add_subcommand(
+      "tables",
+      "Chapter 4: Tables 4.1 and 4.2 - the GA's parameter columns (fitness threshold, "
+      "population, epochs as in the thesis) and the HoughCircles / approxPolyDP peer, on a "
+      "fixed scenario set (default straight_day, shadows_noon, red_clutter). Prints the tables "
+      "in the thesis' layout with our measured rows (ms per frame on one core, true "
+      "positives, misses, false positives per 100 frames, precision) beside the thesis' "
+      "figures, and writes table_4_1.{md,csv}, table_4_2.{md,csv} and tables_4.json.");
+  tables
+      ->add_option("--chapter", chapter, "Thesis chapter (4; chapter 5 comes with classification)")
+      ->check(CLI::IsMember({4}));
+  tables->add_option("--scenarios", tables_opt.scenarios, "Scenario files (default: the set above)")
+      ->check(CLI::ExistingFile);
+  tables->add_option("--frames", tables_opt.max_frames, "At most N frames per scenario")
+      ->check(CLI::NonNegativeNumber);
+  tables->add_option("--out", tables_opt.out_dir, "Output folder (default out/tables)");
+  tables->add_flag("-q,--quiet", bench_quiet, "No progress output on stderr");
+  ades::harness::LightingSweepOptions sweep_opt;
+  sweep_opt.scenario = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
+  CLI::App* lighting = bench->add_subcommand(
+      "lighting",
+      "Figure 4.5's question in numbers: the scenario under every lighting preset, the GA and "
+      "the peer each with dynamic (Eq. 4.3) and fixed alpha, beta. Prints TPR per shape and "
+      "false positives per frame, and writes lighting_sweep.{csv,json} and a chart, "
+      "lighting_sweep.png.");
+  lighting->add_option("--scenario", sweep_opt.scenario, "Scenario file (default straight_day)")
+      ->check(CLI::ExistingFile);
+  lighting->add_option("--presets", sweep_opt.presets, "Presets to run (default: all)")
+      ->check(CLI::IsMember(ades::sim::lightingPresetNames()));
+  lighting->add_option("--frames", sweep_opt.max_frames, "At most N frames per preset")
+      ->check(CLI::NonNegativeNumber);
+  lighting->add_option("--out", sweep_opt.out_dir, "Output folder (default out/lighting)");
+  lighting->add_flag("-q,--quiet", bench_quiet, "No progress output on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -195,6 +276,24 @@ int main(int argc, char** argv) {
     if (render->parsed())
       return renderCommand(render_scenario, render_out, render_every, render_frames, quiet);
     if (strip->parsed()) return stripCommand(strip_scenario, strip_out, strip_frame);
+    if (tables->parsed()) {
+      cv::setNumThreads(1);  // ms per frame on one core, as the speed targets are stated
+      if (tables_opt.scenarios.empty())
+        tables_opt.scenarios = ades::harness::defaultChapter4Scenarios(ADES_SCENARIO_DIR);
+      tables_opt.progress = !bench_quiet;
+      ades::harness::runChapter4Tables(tables_opt, std::cout);
+      return 0;
+    }
+    if (lighting->parsed()) {
+      cv::setNumThreads(1);
+      sweep_opt.progress = !bench_quiet;
+      ades::harness::runLightingSweep(sweep_opt, std::cout);
+      return 0;
+    }
+    if (detect->parsed()) {
+      detect_opt.progress = !detect_quiet;
+      return ades::harness::runDetect(detect_opt);
+    }
     if (signs->parsed()) {
       if (sheet.empty() && !list) {
         std::cerr << "ades signs: give --sheet FILE.png or --list\n";
@@ -216,6 +315,9 @@ int main(int argc, char** argv) {
   } catch (const ades::renderer::RenderError& e) {
     std::cerr << "ades: renderer: " << e.what() << "\n";
     return kExitRunFailed;
+  } catch (const ades::harness::DetectInputError& e) {
+    std::cerr << "ades detect: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "ades: " << e.what() << "\n";
     return kExitRunFailed;

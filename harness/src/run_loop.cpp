@@ -23,6 +23,7 @@
 #include "ades/harness/scenario_world.hpp"
 #include "ades/pipeline/lane_detection.hpp"
 #include "ades/sim/sign_catalog.hpp"
+#include "atomic_write.hpp"
 
 namespace fs = std::filesystem;
 
@@ -49,21 +50,69 @@ StageTiming summarize(std::vector<double> v) {
   return t;
 }
 
-// Writes a file next to its final name, then renames, so a reader never sees half of it.
 void writeAtomically(const fs::path& final_path, const std::string& text) {
-  const fs::path tmp = final_path.string() + ".partial";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-    f << text;
-    f.close();
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, final_path);
+  writeFileAtomically(final_path, text);
 }
 
 nlohmann::json rate(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+nlohmann::json shapeJson(const ground_truth::SignShapeTotals& t) {
+  return {{"gt", t.gt},
+          {"tp", t.tp},
+          {"fn", t.fn},
+          {"fp", t.fp},
+          {"tpr", rate(t.tpr())},
+          {"miss_rate", rate(t.missRate())},
+          {"fp_per_frame", rate(t.fpPerFrame())},
+          {"precision", rate(t.precision())}};
+}
+
+nlohmann::json trackJson(const ground_truth::SignTrackTotals& t) {
+  return {{"gt", t.gt}, {"detected", t.detected}, {"tpr", rate(t.tpr())}};
+}
+
+nlohmann::json signsJson(const ground_truth::SignScoreAccumulator& a) {
+  using pipeline::SignShape;
+  return {{"circle", shapeJson(a.frames(SignShape::kCircle))},
+          {"triangle", shapeJson(a.frames(SignShape::kTriangle))},
+          {"tracks",
+           {{"circle", trackJson(a.tracks(SignShape::kCircle))},
+            {"triangle", trackJson(a.tracks(SignShape::kTriangle))},
+            {"false_tracks", a.falseTracks()}}}};
+}
+
+nlohmann::json detectionsJson(const std::vector<pipeline::SignDetection>& d,
+                              const ground_truth::SignFrameScore& score) {
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t i = 0; i < d.size(); ++i) {
+    const char* outcome = "dont_care";
+    if (score.outcomes[i] == ground_truth::DetectionOutcome::kTruePositive) outcome = "tp";
+    if (score.outcomes[i] == ground_truth::DetectionOutcome::kFalsePositive) outcome = "fp";
+    out.push_back({{"bbox", {d[i].bbox.x, d[i].bbox.y, d[i].bbox.width, d[i].bbox.height}},
+                   {"shape", pipeline::toString(d[i].shape)},
+                   {"fitness", d[i].fitness},
+                   {"symmetry_score", d[i].symmetry_score},
+                   {"track_id", d[i].track_id},
+                   {"outcome", outcome}});
+  }
+  return out;
+}
+
+void drawDetections(cv::Mat& img, const std::vector<pipeline::SignDetection>& d,
+                    const ground_truth::SignFrameScore& score) {
+  for (size_t i = 0; i < d.size(); ++i) {
+    const bool fp = score.outcomes[i] == ground_truth::DetectionOutcome::kFalsePositive;
+    const cv::Scalar colour = fp ? cv::Scalar(0, 0, 255) : cv::Scalar(255, 0, 255);
+    const cv::Rect r(d[i].bbox);
+    cv::rectangle(img, r, colour, 1);
+    char label[32];
+    std::snprintf(label, sizeof label, "%c%d",
+                  d[i].shape == pipeline::SignShape::kCircle ? 'C' : 'T', d[i].track_id);
+    cv::putText(img, label, {r.x, std::max(8, r.y - 2)}, cv::FONT_HERSHEY_SIMPLEX, 0.3, colour, 1,
+                cv::LINE_AA);
+  }
 }
 
 nlohmann::json laneJson(const ground_truth::LaneScoreTotals& t) {
@@ -110,6 +159,12 @@ nlohmann::json groundTruthJson(long k, double time_s,
   return {{"frame", k}, {"time_s", time_s}, {"lanes", lj}, {"signs", sj}};
 }
 
+long countOutcome(const ground_truth::SignFrameScore& s, bool tp) {
+  const auto want = tp ? ground_truth::DetectionOutcome::kTruePositive
+                       : ground_truth::DetectionOutcome::kFalsePositive;
+  return std::count(s.outcomes.begin(), s.outcomes.end(), want);
+}
+
 void drawSignBoxes(cv::Mat& img, const std::vector<ground_truth::SignGt>& signs) {
   for (const auto& g : signs) {
     const cv::Scalar colour = g.counted ? cv::Scalar(0, 255, 255) : cv::Scalar(0, 140, 255);
@@ -139,9 +194,7 @@ cv::Mat colourIds(const cv::Mat& ids) {
 }
 
 void writePng(const fs::path& path, const cv::Mat& img) {
-  const fs::path tmp = path.parent_path() / (path.stem().string() + ".partial.png");
-  if (!cv::imwrite(tmp.string(), img)) throw std::runtime_error("cannot write " + tmp.string());
-  fs::rename(tmp, path);
+  writePngAtomically(path, img);
 }
 
 void writeInspectionPngs(const std::string& dir, long k, const cv::Mat& frame, const cv::Mat& ids,
@@ -193,8 +246,16 @@ struct Progress {
   }
 };
 
-const char* const kStages[] = {"sim",          "render",    "render_ids",      "effects",
-                               "ground_truth", "lanes_mht", "lanes_classical", "score",
+const char* const kStages[] = {"sim",
+                               "render",
+                               "render_ids",
+                               "effects",
+                               "ground_truth",
+                               "lanes_mht",
+                               "lanes_classical",
+                               "sign_detection",
+                               "sign_detection_peer",
+                               "score",
                                "total"};
 
 nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
@@ -210,6 +271,8 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
   m["signs_gt"] = {{"placed", res.signs_placed},
                    {"views", res.sign_views},
                    {"views_counted", res.sign_views_counted}};
+  m["signs"] = signsJson(res.signs);
+  m["signs_peer"] = signsJson(res.signs_peer);
   nlohmann::json tj = nlohmann::json::object();
   for (const char* k : kStages) {
     const auto it = res.timing.find(k);
@@ -260,6 +323,8 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   const sim::PinholeCamera& camera = world.camera();
   auto mht = pipeline::makeMhtDetector();
   auto classical = pipeline::makeClassicalDetector();
+  auto sign_detector = pipeline::makeGaSignDetector(opt.sign_params, sc.seed);
+  auto peer_detector = opt.sign_peer ? pipeline::makePeerSignDetector(opt.peer_params) : nullptr;
   const pipeline::PolarFrame ref = pipeline::thesisReference(sc.camera.width, sc.camera.height);
   const int roi_top = sc.camera.height - pipeline::kLaneRoiRows;
 
@@ -283,12 +348,14 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
       throw std::runtime_error("cannot open a video writer for " + video_tmp.string());
   }
 
-  std::ostringstream gt_lines;  // ground_truth.jsonl: one JSON object per frame
+  std::ostringstream gt_lines;   // ground_truth.jsonl: one JSON object per frame
+  std::ostringstream det_lines;  // detections.jsonl: the sign detectors' output per frame
   std::ostringstream csv;
   csv << std::setprecision(10);
   csv << "frame,time_s,x_m,y_m,z_m,heading_rad,speed_mps,lane_id,lane_index,lateral_offset_m,"
          "gt_lanes,gt_ego_lanes,mht_detections,mht_tp,mht_fn,mht_fp,classical_detections,"
-         "classical_tp,classical_fn,classical_fp,vehicles,signs_in_view,signs_counted\n";
+         "classical_tp,classical_fn,classical_fp,vehicles,signs_in_view,signs_counted,"
+         "sign_detections,sign_tp,sign_fp,peer_detections,peer_tp,peer_fp,alpha\n";
 
   std::map<std::string, std::vector<double>> times;
   for (const char* k : kStages) times[k].reserve(res.frames_planned);
@@ -335,10 +402,27 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     times["lanes_classical"].push_back(msSince(t));
 
     t = Clock::now();
+    const pipeline::SignResult rs = sign_detector->detect(frame);
+    times["sign_detection"].push_back(msSince(t));
+    pipeline::SignResult rp;
+    if (peer_detector) {
+      t = Clock::now();
+      rp = peer_detector->detect(frame);
+      times["sign_detection_peer"].push_back(msSince(t));
+    }
+
+    t = Clock::now();
     const auto sm = ground_truth::scoreLanes(gt, rm.lanes);
     const auto scl = ground_truth::scoreLanes(gt, rc.lanes);
     res.mht.add(sm);
     res.classical.add(scl);
+    const auto ss = ground_truth::scoreSigns(sign_gt, rs.signs);
+    res.signs.add(sign_gt, rs.signs, ss);
+    ground_truth::SignFrameScore sp;
+    if (peer_detector) {
+      sp = ground_truth::scoreSigns(sign_gt, rp.signs);
+      res.signs_peer.add(sign_gt, rp.signs, sp);
+    }
     times["score"].push_back(msSince(t));
     const double total = msSince(t_start);
     times["total"].push_back(total);
@@ -352,9 +436,21 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
         << pose.lane_index << ',' << pose.lateral_offset_m << ',' << gt.size() << ',' << ego_lanes
         << ',' << rm.lanes.size() << ',' << sm.tp << ',' << sm.fn << ',' << sm.fp << ','
         << rc.lanes.size() << ',' << scl.tp << ',' << scl.fn << ',' << scl.fp << ','
-        << vehicles.size() << ',' << sign_gt.size() << ',' << signs_counted << '\n';
+        << vehicles.size() << ',' << sign_gt.size() << ',' << signs_counted << ','
+        << rs.signs.size() << ',' << countOutcome(ss, true) << ',' << countOutcome(ss, false) << ','
+        << rp.signs.size() << ',' << countOutcome(sp, true) << ',' << countOutcome(sp, false) << ','
+        << rs.alpha << '\n';
 
-    if (opt.write_outputs) gt_lines << groundTruthJson(k, pose.time_s, gt, sign_gt).dump() << '\n';
+    if (opt.write_outputs) {
+      gt_lines << groundTruthJson(k, pose.time_s, gt, sign_gt).dump() << '\n';
+      nlohmann::json dj = {{"frame", k},
+                           {"l_mean", rs.l_mean},
+                           {"alpha", rs.alpha},
+                           {"beta", rs.beta},
+                           {"ga", detectionsJson(rs.signs, ss)}};
+      if (peer_detector) dj["peer"] = detectionsJson(rp.signs, sp);
+      det_lines << dj.dump() << '\n';
+    }
     if (!opt.png_dir.empty() && k % std::max(1L, opt.png_every) == 0)
       writeInspectionPngs(opt.png_dir, k, frame, ids, gt, sign_gt, roi_top);
 
@@ -367,6 +463,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
         cv::polylines(vis, pts, false, {0, 255, 0}, 1, cv::LINE_AA);
       }
       drawSignBoxes(vis, sign_gt);
+      drawDetections(vis, rs.signs, ss);
       for (const auto& l : rc.lanes) drawLine(vis, l, ref, roi_top, {255, 128, 0}, 1);
       for (const auto& l : rm.lanes) drawLine(vis, l, ref, roi_top, {0, 0, 255}, 2);
       char text[160];
@@ -376,8 +473,10 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
       cv::putText(vis, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 3, cv::LINE_AA);
       cv::putText(vis, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {255, 255, 255}, 1,
                   cv::LINE_AA);
-      cv::putText(vis, "green: ground truth  red: MHT  blue: classical HT", {6, 32},
-                  cv::FONT_HERSHEY_SIMPLEX, 0.35, {255, 255, 255}, 1, cv::LINE_AA);
+      cv::putText(vis,
+                  "green/yellow: ground truth  red: MHT  blue: classical HT  magenta: signs "
+                  "(red box: false positive)",
+                  {6, 32}, cv::FONT_HERSHEY_SIMPLEX, 0.35, {255, 255, 255}, 1, cv::LINE_AA);
       video.write(vis);
     }
     res.frames = k + 1;
@@ -400,6 +499,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   if (opt.write_outputs) {
     writeAtomically(out_dir / "frames.csv", csv.str());
     writeAtomically(out_dir / "ground_truth.jsonl", gt_lines.str());
+    writeAtomically(out_dir / "detections.jsonl", det_lines.str());
     writeAtomically(out_dir / "metrics.json", res.metrics_json);
   }
   return res;
@@ -469,13 +569,33 @@ void printSummary(const RunResult& r, std::ostream& os) {
        << pct(t->precision()) << std::setw(8) << pct(t->f1()) << "\n";
   }
   os << "\n"
-     << std::left << std::setw(16) << "timing (ms)" << std::right << std::setw(10) << "median"
+     << std::left << std::setw(16) << "signs" << std::right << std::setw(7) << "gt" << std::setw(7)
+     << "tp" << std::setw(7) << "fn" << std::setw(7) << "fp" << std::setw(8) << "tpr"
+     << std::setw(10) << "fp/frame" << std::setw(11) << "precision" << std::setw(12) << "tracks det"
+     << "\n";
+  const std::pair<const char*, const ground_truth::SignScoreAccumulator*> detectors[] = {
+      {"ga", &r.signs}, {"peer", &r.signs_peer}};
+  for (const auto& [name, acc] : detectors) {
+    for (const auto shape : {pipeline::SignShape::kCircle, pipeline::SignShape::kTriangle}) {
+      const auto t = acc->frames(shape);
+      const auto tr = acc->tracks(shape);
+      if (t.frames == 0) continue;
+      const std::string label = std::string(name) + " " + pipeline::toString(shape);
+      os << std::left << std::setw(16) << label << std::right << std::setw(7) << t.gt
+         << std::setw(7) << t.tp << std::setw(7) << t.fn << std::setw(7) << t.fp << std::setw(8)
+         << pct(t.tpr()) << std::setw(10) << pct(t.fpPerFrame()) << std::setw(11)
+         << pct(t.precision()) << std::setw(12)
+         << (std::to_string(tr.detected) + "/" + std::to_string(tr.gt)) << "\n";
+    }
+  }
+  os << "\n"
+     << std::left << std::setw(20) << "timing (ms)" << std::right << std::setw(10) << "median"
      << std::setw(10) << "p95"
      << "\n";
   for (const char* k : kStages) {
     auto it = r.timing.find(k);
     if (it == r.timing.end()) continue;
-    os << std::left << std::setw(16) << k << std::right << std::fixed << std::setprecision(3)
+    os << std::left << std::setw(20) << k << std::right << std::fixed << std::setprecision(3)
        << std::setw(10) << it->second.median_ms << std::setw(10) << it->second.p95_ms << "\n";
   }
   os << std::defaultfloat << "\nloop throughput: " << std::fixed << std::setprecision(1)

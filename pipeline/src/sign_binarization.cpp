@@ -24,7 +24,9 @@ double cropLuminance(const cv::Mat& bgr, const BinarizationParams& p) {
   return static_cast<double>(sum) / (2.0 * 255.0 * static_cast<double>(w) * h);
 }
 
-double coefficientFromLuminance(double l_mean) { return 1.0 + l_mean / 2.0; }
+double coefficientFromLuminance(double l_mean) {
+  return 1.0 + l_mean / 2.0;
+}
 
 void binarizeRed(const cv::Mat& bgr, cv::Mat& binary, double alpha, double beta) {
   CV_Assert(bgr.type() == CV_8UC3);

@@ -112,8 +112,79 @@ TEST(Cli, ShortRunWritesCompleteOutputs) {
   }
   EXPECT_EQ(gt_lines, 40);
   EXPECT_TRUE(saw_sign);
+  EXPECT_TRUE(m["timing_ms"]["sign_detection"].contains("median"));
+  for (const char* det : {"signs", "signs_peer"}) {
+    for (const char* shape : {"circle", "triangle"})
+      for (const char* k :
+           {"gt", "tp", "fn", "fp", "tpr", "miss_rate", "fp_per_frame", "precision"})
+        EXPECT_TRUE(m[det][shape].contains(k)) << det << "." << shape << "." << k;
+    EXPECT_TRUE(m[det]["tracks"]["circle"].contains("detected")) << det;
+    // Every counted target is a hit or a miss.
+    for (const char* shape : {"circle", "triangle"})
+      EXPECT_EQ(m[det][shape]["tp"].get<long>() + m[det][shape]["fn"].get<long>(),
+                m[det][shape]["gt"].get<long>());
+  }
+  std::ifstream det(out / "detections.jsonl");
+  int det_lines = 0;
+  while (std::getline(det, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["frame"], det_lines);
+    EXPECT_TRUE(j["ga"].is_array());
+    for (const auto& d : j["ga"]) {
+      EXPECT_EQ(d["bbox"].size(), 4u);
+      EXPECT_TRUE(d["outcome"] == "tp" || d["outcome"] == "fp" || d["outcome"] == "dont_care");
+    }
+    ++det_lines;
+  }
+  EXPECT_EQ(det_lines, 40);
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().string().find("partial"), std::string::npos) << e.path();
+}
+
+TEST(Cli, Chapter4TablesHaveTheThesisLayout) {
+  const fs::path out = freshDir("tables");
+  const Result r = runCli(std::string("bench tables --chapter 4 -q --frames 20 --scenarios ") +
+                          ADES_SCENARIO_DIR + "/straight_day.yaml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* row : {"Fitness threshold", "Population size", "Epoch number",
+                          "Milliseconds per frame", "True positives", "Misses"})
+    EXPECT_NE(r.output.find(row), std::string::npos) << row;
+  for (const char* f : {"table_4_1.md", "table_4_1.csv", "table_4_2.md", "table_4_2.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream f(out / "tables_4.json");
+  const auto j = nlohmann::json::parse(f);
+  ASSERT_EQ(j["variants"].size(), 8u);  // seven GA columns and the peer
+  EXPECT_EQ(j["variants"][0]["frames"], 20);
+  // The column that raises the circle threshold can only find fewer circles (or as many).
+  EXPECT_LE(j["variants"][3]["circle"]["tp"].get<long>(),
+            j["variants"][0]["circle"]["tp"].get<long>() + 2);
+}
+
+TEST(Cli, TablesRefuseAnotherChapter) {
+  const Result r = runCli("bench tables --chapter 3");
+  EXPECT_EQ(r.code, 2) << r.output;
+}
+
+TEST(Cli, LightingSweepWritesCsvJsonAndChart) {
+  const fs::path out = freshDir("lighting");
+  const Result r = runCli(std::string("bench lighting -q --frames 10 --presets day night --out ") +
+                          out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(fs::file_size(out / "lighting_sweep.png"), 1000u);
+  std::ifstream f(out / "lighting_sweep.json");
+  const auto j = nlohmann::json::parse(f);
+  ASSERT_EQ(j["presets"].size(), 2u);
+  // Eq. 4.3: the dynamic coefficient follows the light, the fixed one does not.
+  const auto& day = j["presets"][0]["detectors"];
+  const auto& night = j["presets"][1]["detectors"];
+  EXPECT_GT(day[0]["alpha"].get<double>(), night[0]["alpha"].get<double>());
+  EXPECT_DOUBLE_EQ(day[1]["alpha"].get<double>(), night[1]["alpha"].get<double>());
+}
+
+TEST(Cli, LightingSweepRejectsAnUnknownPreset) {
+  const Result r = runCli("bench lighting -q --presets noon");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("noon"), std::string::npos) << r.output;
 }
 
 }  // namespace

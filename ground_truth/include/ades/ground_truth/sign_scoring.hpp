@@ -25,9 +25,9 @@ std::optional<pipeline::SignShape> targetShape(int class_id);
 
 /// What became of one detection.
 enum class DetectionOutcome {
-  kTruePositive,  ///< matched a counted target of its shape
-  kFalsePositive, ///< no sign there (and no duplicate of a matched one)
-  kDontCare,      ///< on a sign that is not a counted target of its shape: neither
+  kTruePositive,   ///< matched a counted target of its shape
+  kFalsePositive,  ///< no sign there (and no duplicate of a matched one)
+  kDontCare,       ///< on a sign that is not a counted target of its shape: neither
 };
 
 struct SignShapeCounts {
@@ -56,17 +56,17 @@ SignFrameScore scoreSigns(const std::vector<SignGt>& gt,
 struct SignShapeTotals {
   long gt = 0, tp = 0, fn = 0, fp = 0;
   long frames = 0;
-  double tpr() const;           ///< tp / gt
-  double missRate() const;      ///< fn / gt (tpr + miss rate = 1)
-  double fpPerFrame() const;    ///< fp / frames
-  double precision() const;     ///< tp / (tp + fp)
+  double tpr() const;         ///< tp / gt
+  double missRate() const;    ///< fn / gt (tpr + miss rate = 1)
+  double fpPerFrame() const;  ///< fp / frames
+  double precision() const;   ///< tp / (tp + fp)
 };
 
 /// Per track: a target sign instance counts as detected when it is matched in at least one
 /// frame while counted.
 struct SignTrackTotals {
-  long gt = 0;        ///< target instances counted in at least one frame
-  long detected = 0;  ///< of those, matched in at least one frame
+  long gt = 0;         ///< target instances counted in at least one frame
+  long detected = 0;   ///< of those, matched in at least one frame
   double tpr() const;  ///< detected / gt
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 /// `ades detect`: the pipeline on real footage (an image, a folder of images or a video) at
-/// any resolution, writing signs.json; optionally evaluated against GTSDB-style ground truth.
+/// any resolution, writing signs.json and summary.json; optionally evaluated against
+/// GTSDB-style ground truth.
 #include <stdexcept>
 #include <string>
 
@@ -13,12 +14,14 @@ struct DetectInputError : std::runtime_error {
 };
 
 struct DetectOptions {
-  std::string input;    ///< a video, an image or a folder of images
-  std::string out_dir;  ///< signs.json (and eval.json with gt_file) go here
+  std::string input;            ///< a video, an image or a folder of images
+  std::string out_dir;          ///< signs.json and summary.json (and annotated/) go here
   std::string detector = "ga";  ///< "ga" (thesis) or "peer" (HoughCircles / approxPolyDP)
-  std::string gt_file;  ///< GTSDB gt.txt (file;left;top;right;bottom;classId); empty: none
+  std::string gt_file;          ///< GTSDB gt.txt (file;left;top;right;bottom;classId); empty: none
   unsigned long long seed = 0;  ///< GA seed
   long max_frames = -1;         ///< videos: frames to read at most; -1 all
+  double min_iou = 0.5;         ///< evaluation: a detection matches a sign at this IoU or more
+  bool annotate = false;        ///< also write annotated images (or an MP4) into annotated/
   bool progress = true;         ///< progress lines on stderr
 };
 

@@ -7,6 +7,9 @@
 #include <vector>
 
 #include "ades/ground_truth/lane_scoring.hpp"
+#include "ades/ground_truth/sign_scoring.hpp"
+#include "ades/pipeline/sign_detection.hpp"
+#include "ades/pipeline/sign_peers.hpp"
 #include "ades/sim/scenario.hpp"
 
 namespace ades::harness {
@@ -19,6 +22,9 @@ struct RunOptions {
   bool progress = true;       ///< progress lines on stderr
   std::string png_dir;        ///< when set: frame, ID-mask and ground-truth PNGs go here
   long png_every = 1;         ///< every Nth frame for png_dir
+  pipeline::SignDetectorParams sign_params;  ///< the thesis' sign detector (seeded by the scenario)
+  pipeline::PeerSignParams peer_params;      ///< the HoughCircles / approxPolyDP peer
+  bool sign_peer = true;                     ///< also run and score the peer
 };
 
 /// Median and 95th percentile of a stage's per-frame time.
@@ -34,14 +40,16 @@ struct RunResult {
   bool ended_early = false;  ///< the ego left the network before the duration
   ground_truth::LaneScoreTotals mht;
   ground_truth::LaneScoreTotals classical;
-  long gt_boundaries = 0;                     ///< ground-truth boundaries over all frames
-  long signs_placed = 0;                      ///< signs in the world
-  long sign_views = 0;                        ///< (sign, frame) pairs in view
-  long sign_views_counted = 0;                ///< of those, counted (large and visible enough)
-  std::map<std::string, StageTiming> timing;  ///< keys as in metrics.json timing_ms
-  double loop_fps = 0.0;                      ///< frames / time in the loop (all stages, no video)
-  std::string out_dir;                        ///< where outputs went (empty when none)
-  std::string metrics_json;                   ///< the metrics.json text
+  long gt_boundaries = 0;                         ///< ground-truth boundaries over all frames
+  long signs_placed = 0;                          ///< signs in the world
+  long sign_views = 0;                            ///< (sign, frame) pairs in view
+  long sign_views_counted = 0;                    ///< of those, counted (large and visible enough)
+  ground_truth::SignScoreAccumulator signs;       ///< the thesis' detector
+  ground_truth::SignScoreAccumulator signs_peer;  ///< the peer (empty when not run)
+  std::map<std::string, StageTiming> timing;      ///< keys as in metrics.json timing_ms
+  double loop_fps = 0.0;     ///< frames / time in the loop (all stages, no video)
+  std::string out_dir;       ///< where outputs went (empty when none)
+  std::string metrics_json;  ///< the metrics.json text
 };
 
 /// Runs a scenario. Throws sim::NetworkBuildError, sim::SumoError, renderer::RenderError or

@@ -6,9 +6,9 @@
 namespace ades::pipeline {
 
 struct BinarizationParams {
-  bool dynamic = true;  ///< α, β from the frame's luminance (Eq. 4.3); false: the fixed values
-  double alpha = 1.25;  ///< fixed α of Eq. 4.1 (Eq. 4.3 at Lmean = 0.5; the thesis gives none)
-  double beta = 1.25;   ///< fixed β of Eq. 4.1
+  bool dynamic = true;    ///< α, β from the frame's luminance (Eq. 4.3); false: the fixed values
+  double alpha = 1.25;    ///< fixed α of Eq. 4.1 (Eq. 4.3 at Lmean = 0.5; the thesis gives none)
+  double beta = 1.25;     ///< fixed β of Eq. 4.1
   int update_every = 10;  ///< frames between updates of α, β ("a specific period", 4.1.1; ours)
   /// Eq. 4.3 crop as fractions of the frame: x = W/2, y = H/4, w = W/2, h = H/2.
   double crop_x = 0.5, crop_y = 0.25, crop_w = 0.5, crop_h = 0.5;
