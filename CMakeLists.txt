@@ -25,6 +25,7 @@ find_package(SUMO REQUIRED CONFIG PATHS /usr/share/sumo/cmake)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
+set(ADES_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/scenarios")
 add_subdirectory(pipeline)
 add_subdirectory(sim)
 add_subdirectory(renderer)
@@ -33,7 +34,6 @@ add_subdirectory(harness)
 
 # Real footage for development; tests skip when it is absent.
 set(ADES_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with the shared real data sets")
-set(ADES_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/scenarios")
 
 if(ADES_BUILD_TESTS)
   enable_testing()
