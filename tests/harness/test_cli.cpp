@@ -143,7 +143,8 @@ TEST(Cli, ShortRunWritesCompleteOutputs) {
 
 TEST(Cli, Chapter4TablesHaveTheThesisLayout) {
   const fs::path out = freshDir("tables");
-  const Result r = runCli(std::string("bench tables --chapter 4 -q --frames 20 --scenarios ") +
+  // Frames 0-129 of straight_day hold a circle and a triangle target close enough to count.
+  const Result r = runCli(std::string("bench tables --chapter 4 -q --frames 130 --scenarios ") +
                           ADES_SCENARIO_DIR + "/straight_day.yaml --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* row : {"Fitness threshold", "Population size", "Epoch number",
@@ -154,10 +155,19 @@ TEST(Cli, Chapter4TablesHaveTheThesisLayout) {
   std::ifstream f(out / "tables_4.json");
   const auto j = nlohmann::json::parse(f);
   ASSERT_EQ(j["variants"].size(), 8u);  // seven GA columns and the peer
-  EXPECT_EQ(j["variants"][0]["frames"], 20);
-  // The column that raises the circle threshold can only find fewer circles (or as many).
-  EXPECT_LE(j["variants"][3]["circle"]["tp"].get<long>(),
-            j["variants"][0]["circle"]["tp"].get<long>() + 2);
+  const auto& v = j["variants"];
+  for (const auto& x : v) {
+    EXPECT_EQ(x["frames"], 130);
+    for (const char* shape : {"circle", "triangle"}) {
+      EXPECT_GT(x[shape]["gt"].get<long>(), 0) << shape;
+      EXPECT_EQ(x[shape]["tp"].get<long>() + x[shape]["fn"].get<long>(),
+                x[shape]["gt"].get<long>());
+    }
+  }
+  // Table 4.1 column 4 raises the circle threshold (30 -> 35): no more circles found;
+  // Table 4.2 column 4 lowers the triangle threshold (16 -> 12): no fewer triangles.
+  EXPECT_LE(v[3]["circle"]["tp"].get<long>(), v[0]["circle"]["tp"].get<long>());
+  EXPECT_GE(v[6]["triangle"]["tp"].get<long>(), v[0]["triangle"]["tp"].get<long>());
 }
 
 TEST(Cli, TablesRefuseAnotherChapter) {
