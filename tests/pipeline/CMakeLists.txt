@@ -2,7 +2,7 @@
 ades_add_test(test_pipeline
   SOURCES test_polar_line.cpp test_lane_detection.cpp
   LIBS ades::pipeline opencv_imgproc)
-ades_add_test(test_sign_detection SOURCES test_sign_detection.cpp LIBS ades::pipeline opencv_imgproc)
+ades_add_test(test_sign_detection SOURCES test_sign_detection.cpp test_sign_binarization.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_sign_extraction
   SOURCES test_sign_extraction.cpp test_sign_peers.cpp
   LIBS ades::pipeline opencv_imgproc)
