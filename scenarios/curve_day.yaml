@@ -33,3 +33,6 @@ expect:
   lanes.mht.recall: {min: 0.28}
   lanes.mht.precision: {min: 0.28}
   signs_gt.views_counted: {min: 236}
+  # GA sign detector (ades run, signs.*): guards 10% under 0.981 / 0.954.
+  signs.circle.tpr: {min: 0.88}
+  signs.triangle.tpr: {min: 0.86}

@@ -32,3 +32,5 @@ scenery:
 expect:
   lanes.gt_boundaries: {min: 2022}
   signs_gt.views_counted: {min: 255}
+  # GA sign detector (ades run, signs.*): Eq. 4.3 finds no sign here (0 of 141); the guard is on false positives.
+  signs.fp_per_frame: {max: 0.05}

@@ -32,3 +32,6 @@ expect:
   lanes.mht.recall: {min: 0.33}
   lanes.mht.precision: {min: 0.33}
   signs_gt.views_counted: {min: 234}
+  # GA sign detector (ades run, signs.*): guards 10% under 0.258 / 0.338.
+  signs.circle.tpr: {min: 0.23}
+  signs.triangle.tpr: {min: 0.3}

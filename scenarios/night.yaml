@@ -41,3 +41,6 @@ expect:
   lanes.mht.recall: {min: 0.4}
   lanes.mht.precision: {min: 0.4}
   signs_gt.views_counted: {min: 232}
+  # GA sign detector (ades run, signs.*): guard 10% under 0.438 (triangles: 2 of 32, not guarded).
+  signs.circle.tpr: {min: 0.39}
+  signs.fp_per_frame: {max: 0.05}

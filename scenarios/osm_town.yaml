@@ -42,3 +42,6 @@ expect:
   lanes.mht.recall: {min: 0.29}
   lanes.mht.precision: {min: 0.65}
   signs_gt.views_counted: {min: 157}
+  # GA sign detector (ades run, signs.*): guards 10% under 0.500 / 0.758.
+  signs.circle.tpr: {min: 0.45}
+  signs.triangle.tpr: {min: 0.68}

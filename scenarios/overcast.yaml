@@ -35,3 +35,6 @@ expect:
   lanes.mht.recall: {min: 0.41}
   lanes.mht.precision: {min: 0.74}
   signs_gt.views_counted: {min: 222}
+  # GA sign detector (ades run, signs.*): guards 10% under 0.958 / 1.000.
+  signs.circle.tpr: {min: 0.86}
+  signs.triangle.tpr: {min: 0.9}

@@ -39,3 +39,6 @@ sensor:
 expect:
   lanes.gt_boundaries: {min: 3263}
   signs_gt.views_counted: {min: 189}
+  # GA sign detector (ades run, signs.*): guards 10% under 0.984 / 0.981.
+  signs.circle.tpr: {min: 0.88}
+  signs.triangle.tpr: {min: 0.88}

@@ -45,3 +45,7 @@ expect:
   lanes.mht.recall: {min: 0.43}
   lanes.mht.precision: {min: 0.6}
   signs_gt.views_counted: {min: 251}
+  # GA sign detector (ades run, signs.*): the issue-4 target FP <= 0.1 per frame; TPR guards 10% under 0.903 / 0.568.
+  signs.circle.tpr: {min: 0.81}
+  signs.triangle.tpr: {min: 0.51}
+  signs.fp_per_frame: {max: 0.1}

@@ -36,4 +36,8 @@ scenery:
 expect:
   lanes.mht.recall: {min: 0.16}
   lanes.mht.precision: {min: 0.58}
-  signs_gt.views_counted: {min: 269}
+  signs_gt.views_counted: {min: 478}
+  # GA sign detector (ades run, signs.*): the issue-4 targets.
+  signs.circle.tpr: {min: 0.95}
+  signs.triangle.tpr: {min: 0.9}
+  signs.fp_per_frame: {max: 0.05}

@@ -40,4 +40,8 @@ scenery:
 expect:
   lanes.mht.recall: {min: 0.95}
   lanes.mht.precision: {min: 0.95}
-  signs_gt.views_counted: {min: 216}
+  signs_gt.views_counted: {min: 523}
+  # GA sign detector (ades run, signs.*): the issue-4 targets.
+  signs.circle.tpr: {min: 0.95}
+  signs.triangle.tpr: {min: 0.9}
+  signs.fp_per_frame: {max: 0.05}

@@ -40,3 +40,6 @@ expect:
   lanes.mht.recall: {min: 0.84}
   lanes.mht.precision: {min: 0.85}
   signs_gt.views_counted: {min: 105}
+  # GA sign detector (ades run, signs.*): guards 10% under 0.969 / 1.000.
+  signs.circle.tpr: {min: 0.87}
+  signs.triangle.tpr: {min: 0.9}

@@ -47,3 +47,5 @@ expect:
   lanes.mht.recall: {min: 0.14}
   lanes.mht.precision: {min: 0.26}
   signs_gt.views_counted: {min: 131}
+  # GA sign detector (ades run, signs.*): guard 10% under 0.970.
+  signs.circle.tpr: {min: 0.87}

@@ -128,9 +128,11 @@ int main(int argc, char** argv) {
   bool quiet = false;
   CLI::App* run = app.add_subcommand(
       "run",
-      "Drive a scenario: per frame step SUMO, render a 512x288 camera frame, compute lane ground "
-      "truth, detect lanes (MHT and classical Hough) and score them. Prints a score table and "
-      "writes metrics.json and frames.csv (and video.mp4 with --video) to the output folder. "
+      "Drive a scenario: per frame step SUMO, render a 512x288 camera frame, compute lane and "
+      "sign ground truth, detect lanes (MHT and classical Hough) and signs (the thesis' GA and "
+      "the HoughCircles / approxPolyDP peer) and score them. Prints a score table and writes "
+      "metrics.json, frames.csv, ground_truth.jsonl and detections.jsonl (and video.mp4 with "
+      "--video) to the output folder. "
       "Exit codes: 0 ok, 1 run failed, 2 bad scenario or usage, 3 an `expect` threshold failed.");
   run->add_option("scenario", scenario, "Scenario YAML file (see README: Scenario format)")
       ->required()
@@ -140,6 +142,10 @@ int main(int argc, char** argv) {
                 "Also write video.mp4 (H.264) with ground truth (green) and detections drawn");
   run->add_option("--frames", opt.max_frames, "Score at most this many frames (default: all)")
       ->check(CLI::NonNegativeNumber);
+  bool no_peer = false;
+  run->add_flag("--no-peer", no_peer,
+                "Skip the peer sign detector (HoughCircles / approxPolyDP); signs_peer stays "
+                "empty");
   run->add_flag("-q,--quiet", quiet, "No progress output on stderr");
 
   std::string render_scenario, render_out;
@@ -272,7 +278,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (run->parsed()) return runCommand(scenario, opt, quiet);
+    if (run->parsed()) {
+      opt.sign_peer = !no_peer;
+      return runCommand(scenario, opt, quiet);
+    }
     if (render->parsed())
       return renderCommand(render_scenario, render_out, render_every, render_frames, quiet);
     if (strip->parsed()) return stripCommand(strip_scenario, strip_out, strip_frame);

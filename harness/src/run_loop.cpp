@@ -75,7 +75,10 @@ nlohmann::json trackJson(const ground_truth::SignTrackTotals& t) {
 
 nlohmann::json signsJson(const ground_truth::SignScoreAccumulator& a) {
   using pipeline::SignShape;
-  return {{"circle", shapeJson(a.frames(SignShape::kCircle))},
+  const auto c = a.frames(SignShape::kCircle), t = a.frames(SignShape::kTriangle);
+  const double fpf = c.frames > 0 ? double(c.fp + t.fp) / c.frames : NAN;
+  return {{"fp_per_frame", rate(fpf)},
+          {"circle", shapeJson(c)},
           {"triangle", shapeJson(a.frames(SignShape::kTriangle))},
           {"tracks",
            {{"circle", trackJson(a.tracks(SignShape::kCircle))},
