@@ -33,10 +33,10 @@ DrawnCircle drawCircleSign(double s, int x0 = 40, int y0 = 30) {
   cv::circle(d.frame, c, cvRound(0.5 * s), kRed, cv::FILLED, cv::LINE_AA);
   cv::circle(d.frame, c, cvRound(0.4 * s), kWhite, cv::FILLED, cv::LINE_AA);
   // Bar across the lower middle and an upright stroke above it; both well inside 0.4 s.
-  d.bar = cv::Rect(cvRound(x0 + 0.3 * s), cvRound(y0 + 0.55 * s), cvRound(0.4 * s),
-                   cvRound(0.1 * s));
-  d.digit = cv::Rect(cvRound(x0 + 0.45 * s), cvRound(y0 + 0.25 * s), cvRound(0.1 * s),
-                     cvRound(0.25 * s));
+  d.bar =
+      cv::Rect(cvRound(x0 + 0.3 * s), cvRound(y0 + 0.55 * s), cvRound(0.4 * s), cvRound(0.1 * s));
+  d.digit =
+      cv::Rect(cvRound(x0 + 0.45 * s), cvRound(y0 + 0.25 * s), cvRound(0.1 * s), cvRound(0.25 * s));
   cv::rectangle(d.frame, d.bar, kBlack, cv::FILLED);
   cv::rectangle(d.frame, d.digit, kBlack, cv::FILLED);
   return d;
@@ -272,11 +272,11 @@ TEST(SignExtraction, CircleBoxIsClampedToTheFrame) {
   DrawnCircle d = drawCircleSign(40, 0, 0);
   cv::Mat out;
   // A box partly outside the frame is clamped; one entirely outside fails.
-  EXPECT_TRUE(ap::extractSign(d.frame, cv::Rect2d(-5, -5, 45, 45), ap::SignShape::kCircle, 0.5,
-                              out));
+  EXPECT_TRUE(
+      ap::extractSign(d.frame, cv::Rect2d(-5, -5, 45, 45), ap::SignShape::kCircle, 0.5, out));
   EXPECT_EQ(out.size(), cv::Size(64, 64));
-  EXPECT_FALSE(ap::extractSign(d.frame, cv::Rect2d(500, 500, 40, 40), ap::SignShape::kCircle, 0.5,
-                               out));
+  EXPECT_FALSE(
+      ap::extractSign(d.frame, cv::Rect2d(500, 500, 40, 40), ap::SignShape::kCircle, 0.5, out));
   EXPECT_TRUE(out.empty());
 }
 
@@ -324,7 +324,8 @@ TEST(SignExtraction, SanityCheckRejectsADarkCrop) {
   cv::Mat out;
   // Frame luminance as dark as the crop: even the largest gain leaves it non-white, so the
   // fill from the corner takes the centre too.
-  EXPECT_FALSE(ap::extractSign(frame, cv::Rect2d(40, 30, 40, 40), ap::SignShape::kCircle, 0.1, out));
+  EXPECT_FALSE(
+      ap::extractSign(frame, cv::Rect2d(40, 30, 40, 40), ap::SignShape::kCircle, 0.1, out));
   EXPECT_TRUE(out.empty());
   EXPECT_FALSE(
       ap::extractSign(frame, cv::Rect2d(40, 30, 40, 35), ap::SignShape::kTriangle, 0.1, out));

@@ -16,14 +16,16 @@ const cv::Scalar kWhite(240, 240, 240);
 const cv::Scalar kBlack(20, 20, 20);
 const cv::Scalar kBackground(150, 160, 140);  // grey-green, not red by Eq. 4.1
 
-cv::Mat blankFrame() { return cv::Mat(288, 512, CV_8UC3, kBackground); }
+cv::Mat blankFrame() {
+  return cv::Mat(288, 512, CV_8UC3, kBackground);
+}
 
 /// Prohibition-style face of outer radius r at c: ring 0.8 r..r, white inside, a black "50".
 void drawRing(cv::Mat& img, cv::Point2d c, double r) {
   cv::circle(img, cv::Point(cvRound(c.x * 16), cvRound(c.y * 16)), cvRound(r * 16), kRed,
              cv::FILLED, cv::LINE_AA, 4);
-  cv::circle(img, cv::Point(cvRound(c.x * 16), cvRound(c.y * 16)), cvRound(0.8 * r * 16),
-             kWhite, cv::FILLED, cv::LINE_AA, 4);
+  cv::circle(img, cv::Point(cvRound(c.x * 16), cvRound(c.y * 16)), cvRound(0.8 * r * 16), kWhite,
+             cv::FILLED, cv::LINE_AA, 4);
   // "50" centred, 0.9 r wide: well clear of the ring, as on a real sign.
   const int thick = std::max(1, cvRound(r / 10));
   int base = 0;
@@ -49,8 +51,9 @@ cv::Rect2d drawTriangle(cv::Mat& img, cv::Point2d tl, double s) {
   };
   cv::fillConvexPoly(img, poly(1.0), kRed, cv::LINE_AA, 4);
   cv::fillConvexPoly(img, poly(0.706), kWhite, cv::LINE_AA, 4);
-  cv::rectangle(img, cv::Rect(cvRound(g.x - 0.05 * s), cvRound(g.y - 0.15 * s), cvRound(0.1 * s),
-                              cvRound(0.22 * s)),
+  cv::rectangle(img,
+                cv::Rect(cvRound(g.x - 0.05 * s), cvRound(g.y - 0.15 * s), cvRound(0.1 * s),
+                         cvRound(0.22 * s)),
                 kBlack, cv::FILLED);
   return cv::Rect2d(tl.x, tl.y, s, h);
 }
@@ -124,7 +127,7 @@ TEST(PeerSignDetector, FindsATriangleMergedWithRedBehindIt) {
 
 TEST(PeerSignDetector, IgnoresFilledRedShapesAndVertexDownTriangles) {
   cv::Mat img = blankFrame();
-  cv::rectangle(img, cv::Rect(60, 60, 60, 40), kRed, cv::FILLED);  // red rectangle
+  cv::rectangle(img, cv::Rect(60, 60, 60, 40), kRed, cv::FILLED);    // red rectangle
   cv::rectangle(img, cv::Rect(180, 150, 30, 30), kRed, cv::FILLED);  // red square
   cv::circle(img, {300, 100}, 20, kRed, cv::FILLED, cv::LINE_AA);    // red disc (no hole)
   // A filled red triangle (no white field) and an inverted bordered one (yield).
