@@ -142,6 +142,11 @@ int main(int argc, char** argv) {
                 "Also write video.mp4 (H.264) with ground truth (green) and detections drawn");
   run->add_option("--frames", opt.max_frames, "Score at most this many frames (default: all)")
       ->check(CLI::NonNegativeNumber);
+  std::string sign_binarization = "thesis";
+  run->add_option("--sign-binarization", sign_binarization,
+                  "Red mask for both sign detectors: thesis (Eq. 4.1 with Eq. 4.3, default) or "
+                  "bad-light (ours: plus gray-world cast correction, alpha <= 1.3, chroma >= 20)")
+      ->check(CLI::IsMember({"thesis", "bad-light"}));
   bool no_peer = false;
   run->add_flag("--no-peer", no_peer,
                 "Skip the peer sign detector (HoughCircles / approxPolyDP); signs_peer stays "
@@ -280,6 +285,9 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) {
       opt.sign_peer = !no_peer;
+      if (sign_binarization == "bad-light")
+        opt.sign_params.binarization = opt.peer_params.binarization =
+            ades::pipeline::badLightBinarization();
       return runCommand(scenario, opt, quiet);
     }
     if (render->parsed())

@@ -329,13 +329,13 @@ cv::Mat drawSweepChart(const std::vector<std::string>& presets,
   for (size_t i = 0; i < presets.size(); ++i)
     cv::putText(img, presets[i], {px(i) - 20, top + ph + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, "true-positive rate per lighting preset: dynamic (Eq. 4.3) vs fixed alpha, beta",
+  cv::putText(img, "circle true-positive rate per lighting preset (dashed: fixed alpha, beta)",
               {left, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  const cv::Scalar colours[] = {{200, 60, 0}, {200, 60, 0}, {0, 80, 220},  {0, 80, 220},
-                                {0, 150, 0},  {0, 150, 0},  {120, 0, 160}, {120, 0, 160}};
+  const cv::Scalar colours[] = {
+      {200, 60, 0}, {200, 60, 0}, {0, 150, 0}, {0, 80, 220}, {0, 80, 220}};
   for (size_t s = 0; s < series.size(); ++s) {
-    const cv::Scalar c = colours[s % 8];
-    const bool dashed = s % 2 == 1;
+    const cv::Scalar c = colours[s % 5];
+    const bool dashed = series[s].first.find("fixed") != std::string::npos;
     cv::Point prev(-1, -1);
     for (size_t i = 0; i < presets.size(); ++i) {
       const double v = series[s].second[i];
@@ -372,15 +372,17 @@ void runLightingSweep(const LightingSweepOptions& opt, std::ostream& os) {
       opt.presets.empty() ? sim::lightingPresetNames() : opt.presets;
   for (const auto& p : presets) sim::lightingPreset(p);  // unknown names fail before any run
 
-  pipeline::SignDetectorParams ga_dyn, ga_fix;
-  ga_dyn.extract = ga_fix.extract = false;
+  pipeline::SignDetectorParams ga_dyn, ga_fix, ga_bad;
+  ga_dyn.extract = ga_fix.extract = ga_bad.extract = false;
   ga_fix.binarization.dynamic = false;
+  ga_bad.binarization = pipeline::badLightBinarization();
   pipeline::PeerSignParams peer_dyn, peer_fix;
   peer_dyn.extract = peer_fix.extract = false;
   peer_fix.binarization.dynamic = false;
   const std::vector<SignVariant> variants = {
       gaVariant("ga dynamic", ga_dyn), gaVariant("ga fixed", ga_fix),
-      peerVariant("peer dynamic", peer_dyn), peerVariant("peer fixed", peer_fix)};
+      gaVariant("ga bad-light", ga_bad), peerVariant("peer dynamic", peer_dyn),
+      peerVariant("peer fixed", peer_fix)};
 
   nlohmann::json j = {{"scenario", base.name}, {"presets", nlohmann::json::array()}};
   std::ostringstream csv;
@@ -391,8 +393,7 @@ void runLightingSweep(const LightingSweepOptions& opt, std::ostream& os) {
     series.push_back({v.name + " circle", {}});
     series.push_back({v.name + " triangle", {}});
   }
-  // Reorder so that each dynamic / fixed pair sits together in the legend (same colour).
-  std::vector<std::pair<std::string, std::vector<double>>> chart(series.size());
+  std::vector<std::pair<std::string, std::vector<double>>> chart;
   os << std::left << std::setw(10) << "preset" << std::setw(14) << "detector" << std::right
      << std::setw(8) << "Lmean" << std::setw(8) << "alpha" << std::setw(10) << "circle"
      << std::setw(10) << "triangle" << std::setw(10) << "fp/frame"
@@ -426,9 +427,9 @@ void runLightingSweep(const LightingSweepOptions& opt, std::ostream& os) {
     }
     j["presets"].push_back(pj);
   }
-  // Legend order: ga circle dyn/fixed, ga triangle dyn/fixed, peer circle dyn/fixed, ...
-  const int order[] = {0, 2, 1, 3, 4, 6, 5, 7};
-  for (size_t s = 0; s < series.size(); ++s) chart[s] = series[order[s]];
+  // The chart shows circles, one line per detector (triangles are in the CSV and JSON).
+  chart.clear();
+  for (size_t i = 0; i < variants.size(); ++i) chart.push_back(series[2 * i]);
 
   fs::create_directories(opt.out_dir);
   const fs::path dir(opt.out_dir);

@@ -41,6 +41,17 @@ struct CropStats {
 /// The Eq. 4.3 crop's mean lightness and channel means, in one pass.
 CropStats cropStats(const cv::Mat& bgr, const BinarizationParams& p = {});
 
+/// The bad-light setting (ours): Eq. 4.3 plus gray-world cast correction, α capped at 1.3
+/// and a chroma floor of 20. Measured with the GA: dusk circles 0 -> 0.99, night 0.44 -> 0.78,
+/// fog 0.26 -> 0.48, day scenarios within one view (README, "Measured figures").
+inline BinarizationParams badLightBinarization() {
+  BinarizationParams p;
+  p.cast_correction = true;
+  p.alpha_max = 1.3;
+  p.min_chroma = 20;
+  return p;
+}
+
 /// Mean HSL lightness L = (max + min) / 2, in 0..1, over the Eq. 4.3 crop of a BGR frame.
 double cropLuminance(const cv::Mat& bgr, const BinarizationParams& p = {});
 
