@@ -102,8 +102,16 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
 
 TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
-  ASSERT_EQ(sc.expectations.size(), 3u);
+  ASSERT_EQ(sc.expectations.size(), 6u);
   EXPECT_EQ(sc.expectations[2].metric, "signs_gt.views_counted");
+  // The issue-4 sign targets: TPR floors per shape and a false-positive ceiling.
+  EXPECT_EQ(sc.expectations[3].metric, "signs.circle.tpr");
+  EXPECT_DOUBLE_EQ(sc.expectations[3].min, 0.95);
+  EXPECT_EQ(sc.expectations[4].metric, "signs.triangle.tpr");
+  EXPECT_DOUBLE_EQ(sc.expectations[4].min, 0.90);
+  EXPECT_EQ(sc.expectations[5].metric, "signs.fp_per_frame");
+  EXPECT_DOUBLE_EQ(sc.expectations[5].max, 0.05);
+  EXPECT_TRUE(std::isinf(sc.expectations[5].min));
   EXPECT_EQ(sc.expectations[0].metric, "lanes.mht.recall");
   EXPECT_DOUBLE_EQ(sc.expectations[0].min, 0.95);
   EXPECT_TRUE(std::isinf(sc.expectations[0].max));
