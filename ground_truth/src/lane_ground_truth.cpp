@@ -56,8 +56,8 @@ std::vector<LaneBoundaryGt> computeLaneGroundTruth(const sim::RoadNetwork& net,
                                                    const sim::VehiclePose& ego, const cv::Mat& ids,
                                                    const sim::MarkingStyle& style,
                                                    const LaneGtParams& p) {
-  CV_Assert(ids.empty() || (ids.type() == CV_32SC1 && ids.rows == camera.height() &&
-                            ids.cols == camera.width()));
+  CV_Assert(ids.empty() ||
+            (ids.type() == CV_32SC1 && ids.rows == camera.height() && ids.cols == camera.width()));
   CV_Assert(p.roi_rows > 0 && p.roi_rows <= camera.height() && p.sample_step_m > 0 &&
             p.image_step_px > 0);
   const pipeline::PolarFrame frame = pipeline::thesisReference(camera.width(), camera.height());

@@ -188,11 +188,11 @@ std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, s
       const std::string out = prepareOutput(work_dir);
       // The typemap-free defaults import highway ways; joined junctions and guessed signals
       // give an urban layout. netconvert needs SUMO_HOME for its data (runTool sets it).
-      runTool({"netconvert", "--osm-files", spec.osm_file, "-o", out, "--seed",
-               std::to_string(seed), "--geometry.remove", "true", "--ramps.guess", "true",
-               "--junctions.join", "true", "--tls.guess-signals", "true", "--no-turnarounds",
-               "true"},
-              work_dir + "/netconvert.log", out);
+      runTool(
+          {"netconvert", "--osm-files", spec.osm_file, "-o", out, "--seed", std::to_string(seed),
+           "--geometry.remove", "true", "--ramps.guess", "true", "--junctions.join", "true",
+           "--tls.guess-signals", "true", "--no-turnarounds", "true"},
+          work_dir + "/netconvert.log", out);
       return out;
     }
   }

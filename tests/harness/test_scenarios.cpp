@@ -32,9 +32,8 @@ TEST_P(ScenarioRun, MeetsItsExpectations) {
   opt.progress = false;
   // The peer sign detector is a baseline, not a regression target; it runs (slowly on noisy
   // night masks) only when the scenario expects something of it.
-  opt.sign_peer = std::any_of(sc.expectations.begin(), sc.expectations.end(), [](const auto& x) {
-    return x.metric.rfind("signs_peer.", 0) == 0;
-  });
+  opt.sign_peer = std::any_of(sc.expectations.begin(), sc.expectations.end(),
+                              [](const auto& x) { return x.metric.rfind("signs_peer.", 0) == 0; });
   const RunResult r = runScenario(sc, opt);
   EXPECT_FALSE(r.ended_early);
   EXPECT_EQ(r.frames, r.frames_planned);
