@@ -316,4 +316,19 @@ TEST(Detect, DetectionOnAnOtherClassIsDontCare) {
   EXPECT_EQ(tri["circle"]["fp"], 0);
 }
 
+// Regression floor on real photos: about 10% under what the GA measured when it was set
+// (overall recall 0.531, precision 0.860 on GTSDB 00800-00899; README, "Measured figures").
+TEST(Detect, GtsdbDevRecallAndPrecisionHold) {
+  const fs::path data = fs::path(ADES_SHARED_DATA) / "gtsdb-dev";
+  if (!fs::exists(data / "gt.txt")) GTEST_SKIP() << "no " << data << " (ADES_SHARED_DATA)";
+  const fs::path d = freshDir("gtsdb");
+  const Result r = runCli("detect " + q(data / "images") + " --gt " + q(data / "gt.txt") +
+                          " -q --out " + q(d / "out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json ev = readJson(d / "out" / "summary.json")["evaluation"];
+  EXPECT_EQ(ev["overall"]["gt"], 81);  // 52 circle and 29 triangle targets of the 119 signs
+  EXPECT_GE(ev["overall"]["recall"].get<double>(), 0.47);
+  EXPECT_GE(ev["overall"]["precision"].get<double>(), 0.77);
+}
+
 }  // namespace
