@@ -7,6 +7,7 @@ add_library(ades_pipeline
   src/sign_detection.cpp
   src/sign_extraction.cpp
   src/sign_peers.cpp
+  src/usurf.cpp
 )
 add_library(ades::pipeline ALIAS ades_pipeline)
 target_include_directories(ades_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -258,9 +258,10 @@ int main(int argc, char** argv) {
   sweep_opt.scenario = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
   CLI::App* lighting = bench->add_subcommand(
       "lighting",
-      "Figure 4.5's question in numbers: the scenario under every lighting preset, the GA and "
-      "the peer each with dynamic (Eq. 4.3) and fixed alpha, beta. Prints TPR per shape and "
-      "false positives per frame, and writes lighting_sweep.{csv,json} and a chart, "
+      "Figure 4.5's question in numbers: the scenario under every lighting preset, the GA with "
+      "dynamic (Eq. 4.3), fixed and bad-light (ours: cast correction, alpha cap, chroma floor) "
+      "alpha, beta, and the peer with dynamic and fixed. Prints TPR per shape and false "
+      "positives per frame, and writes lighting_sweep.{csv,json} and a chart, "
       "lighting_sweep.png.");
   lighting->add_option("--scenario", sweep_opt.scenario, "Scenario file (default straight_day)")
       ->check(CLI::ExistingFile);

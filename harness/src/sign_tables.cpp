@@ -357,7 +357,9 @@ cv::Mat drawSweepChart(const std::vector<std::string>& presets,
       prev = p;
     }
     const int ly = top + 10 + static_cast<int>(s) * 18;
-    cv::line(img, {w - right + 10, ly}, {w - right + 30, ly}, c, 2, cv::LINE_AA);
+    for (int x = w - right + 10; x < w - right + 30; x += dashed ? 6 : 20)
+      cv::line(img, {x, ly}, {std::min(x + (dashed ? 3 : 20), w - right + 30), ly}, c, 2,
+               cv::LINE_AA);
     cv::putText(img, series[s].first, {w - right + 36, ly + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
                 {0, 0, 0}, 1, cv::LINE_AA);
   }

@@ -6,3 +6,4 @@ ades_add_test(test_sign_detection SOURCES test_sign_detection.cpp test_sign_bina
 ades_add_test(test_sign_extraction
   SOURCES test_sign_extraction.cpp test_sign_peers.cpp
   LIBS ades::pipeline opencv_imgproc)
+ades_add_test(test_usurf SOURCES test_usurf.cpp LIBS ades::pipeline opencv_imgproc)
