@@ -4,7 +4,6 @@ add_executable(ades_bench
   bench_lanes.cpp
   bench_render.cpp
   bench_signs.cpp
-  bench_sign_peers.cpp
   bench_usurf.cpp
 )
 target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
