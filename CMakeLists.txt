@@ -26,6 +26,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 set(ADES_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/scenarios")
+set(ADES_MODEL_DIR "${PROJECT_SOURCE_DIR}/models")
 add_subdirectory(pipeline)
 add_subdirectory(sim)
 add_subdirectory(renderer)

@@ -5,6 +5,7 @@ add_executable(ades_bench
   bench_render.cpp
   bench_signs.cpp
   bench_usurf.cpp
+  bench_classify.cpp
 )
 target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
   benchmark::benchmark benchmark::benchmark_main)

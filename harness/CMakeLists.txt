@@ -3,6 +3,10 @@ add_library(ades_harness
   src/scenario_world.cpp
   src/detect.cpp
   src/sign_tables.cpp
+  src/sign_training.cpp
+  src/sign_tables_5.cpp
+  src/sign_model_io.cpp
+  src/confusion_image.cpp
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -12,4 +16,4 @@ target_link_libraries(ades_harness
 
 add_executable(ades src/main.cpp)
 target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
-target_compile_definitions(ades PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}")
+target_compile_definitions(ades PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}" ADES_MODEL_DIR="${ADES_MODEL_DIR}")

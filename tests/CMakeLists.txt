@@ -9,6 +9,7 @@ function(ades_add_test name)
   target_compile_definitions(${name} PRIVATE
     ADES_SHARED_DATA="${ADES_SHARED_DATA}"
     ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}"
+    ADES_MODEL_DIR="${ADES_MODEL_DIR}"
     ADES_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     ADES_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(labels unit)

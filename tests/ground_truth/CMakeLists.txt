@@ -1,3 +1,4 @@
 ades_add_test(test_ground_truth
   SOURCES test_lane_ground_truth.cpp test_lane_scoring.cpp test_sign_ground_truth.cpp test_sign_scoring.cpp
   LIBS ades::ground_truth)
+ades_add_test(test_sign_classification_scoring SOURCES test_sign_classification_scoring.cpp LIBS ades::ground_truth)

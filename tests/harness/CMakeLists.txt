@@ -9,3 +9,9 @@ ades_add_test(test_world SOURCES test_world.cpp LIBS ades::harness opencv_imgpro
 ades_add_test(test_detect SOURCES test_detect.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
 target_compile_definitions(test_detect PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
 add_dependencies(test_detect ades)
+
+ades_add_test(test_sign_training SOURCES test_sign_training.cpp LIBS ades::harness opencv_imgcodecs)
+
+ades_add_test(test_classify_run SOURCES test_classify_run.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_compile_definitions(test_classify_run PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
+add_dependencies(test_classify_run ades)

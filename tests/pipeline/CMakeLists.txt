@@ -7,3 +7,6 @@ ades_add_test(test_sign_extraction
   SOURCES test_sign_extraction.cpp test_sign_peers.cpp
   LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_usurf SOURCES test_usurf.cpp LIBS ades::pipeline opencv_imgproc)
+ades_add_test(test_sign_classification
+  SOURCES test_sign_features.cpp test_sign_nn.cpp test_sign_svm.cpp test_sign_model.cpp
+  LIBS ades::pipeline opencv_imgproc)
