@@ -3,11 +3,15 @@
 // Outputs (in options.out_dir, each written to a temporary file and renamed):
 //   signs.json    one entry per image or frame:
 //                 {"file", ["frame",] "width", "height", "signs": [{"bbox": [x, y, w, h],
-//                  "shape", "class": null, "score", "track_id"}]}
+//                  "shape", "class", "class_id", "class_score", "score", "track_id"}]}
+//                 class: catalog key from --model ("unknown" below the match threshold),
+//                 null without a model.
 //                 bbox in input-image pixels; score = the radial symmetry score (4.1.3) divided
 //                 by its maximum (36 circle, 27 triangle), 0..1, null when the detector has
 //                 none (peer); track_id only for videos (null for independent images).
-//   summary.json  input, detector, counts, skipped files, timing, evaluation (with --gt).
+//   summary.json  input, detector, counts, skipped files, timing, evaluation (with --gt;
+//                 with --model also classification of the matched signs whose GTSDB class
+//                 maps to the Turkish catalog, and classification_confusion_<shape>.csv).
 //   annotated/    with --annotate: <image stem>.png per image, or <video stem>.mp4.
 #include "ades/harness/detect.hpp"
 
@@ -39,9 +43,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
+#include "ades/harness/sign_training.hpp"
 #include "ades/pipeline/sign_detection.hpp"
 #include "ades/pipeline/sign_peers.hpp"
+#include "ades/sim/sign_catalog.hpp"
 #include "atomic_write.hpp"
 
 namespace fs = std::filesystem;
@@ -153,6 +160,19 @@ std::optional<SignShape> gtsdbTarget(int class_id) {
   return std::nullopt;
 }
 
+/// The Turkish catalog id of a GTSDB target class whose sign exists in the catalog with the
+/// same meaning and a like pictogram; -1 for the others (no overtaking by trucks, trucks
+/// prohibited, ice / snow). Class 11 (right of way at the next junction) is the nearest
+/// Turkish warning, crossroads; its pictogram differs (a bold vertical bar).
+int gtsdbToCatalog(int gtsdb_class) {
+  static const std::map<int, int> kMap = {
+      {0, 101}, {1, 102},  {2, 104}, {3, 105}, {4, 106}, {5, 107}, {7, 109}, {8, 110},
+      {9, 115}, {15, 119}, {11, 5},  {18, 22}, {19, 1},  {20, 2},  {21, 3},  {22, 14},
+      {23, 10}, {24, 13},  {25, 9},  {26, 16}, {27, 7},  {28, 8},  {29, 20}, {31, 19}};
+  const auto it = kMap.find(gtsdb_class);
+  return it == kMap.end() ? -1 : it->second;
+}
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return "";
@@ -238,6 +258,7 @@ struct ImageEval {
   std::map<SignShape, ShapeEval> by_shape;
   std::vector<Outcome> outcomes;  // per detection
   std::vector<bool> gt_found;     // per gt box: a target that was matched
+  std::vector<int> matched_gt;    // per detection: the gt box it matched, or -1
 };
 
 // Per shape, targets and detections of that shape are matched one to one (matchBoxes). An
@@ -248,6 +269,7 @@ ImageEval evaluateImage(const std::vector<GtBox>& gt, const std::vector<SignDete
   ImageEval e;
   e.outcomes.assign(det.size(), Outcome::kFp);
   e.gt_found.assign(gt.size(), false);
+  e.matched_gt.assign(det.size(), -1);
   for (const SignShape s : kShapes) {
     std::vector<size_t> ti, oi, di;
     std::vector<cv::Rect2d> tb, db;
@@ -273,6 +295,7 @@ ImageEval evaluateImage(const std::vector<GtBox>& gt, const std::vector<SignDete
       if (m[k] >= 0) {
         e.outcomes[d] = Outcome::kTp;
         e.gt_found[ti[size_t(m[k])]] = true;
+        e.matched_gt[d] = int(ti[size_t(m[k])]);
         ++c.tp;
         continue;
       }
@@ -307,13 +330,20 @@ double round2(double v) {
   return std::round(v * 100.0) / 100.0;
 }
 
-Json signsJson(const std::vector<SignDetection>& det, bool tracks) {
+Json signsJson(const std::vector<SignDetection>& det, bool tracks, bool classified) {
   Json a = Json::array();
   for (const auto& d : det) {
     Json j;
     j["bbox"] = {round2(d.bbox.x), round2(d.bbox.y), round2(d.bbox.width), round2(d.bbox.height)};
     j["shape"] = pipeline::toString(d.shape);
-    j["class"] = nullptr;
+    if (classified) {
+      const sim::SignClass* c = d.class_id >= 0 ? sim::findSignClass(d.class_id) : nullptr;
+      j["class"] = c ? c->key : std::string("unknown");
+      j["class_id"] = d.class_id >= 0 ? Json(d.class_id) : Json();
+      j["class_score"] = std::round(double(d.class_score) * 1e4) / 1e4;
+    } else {
+      j["class"] = nullptr;
+    }
     const auto score = normalizedScore(d);
     j["score"] = score ? Json(std::round(*score * 1e4) / 1e4) : Json();
     j["track_id"] = tracks && d.track_id >= 0 ? Json(d.track_id) : Json();
@@ -366,6 +396,8 @@ cv::Mat annotate(const cv::Mat& bgr, const std::vector<SignDetection>& det,
     if (const auto score = normalizedScore(d))
       label << " " << std::fixed << std::setprecision(2) << *score;
     if (tracks && d.track_id >= 0) label << " #" << d.track_id;
+    if (d.class_id >= 0)
+      if (const sim::SignClass* c = sim::findSignClass(d.class_id)) label << " " << c->key;
     drawLabel(img, label.str(), {r.x, r.y - 3}, colour, scale, thick);
   }
   return img;
@@ -483,6 +515,10 @@ int runDetect(const DetectOptions& opt) {
     if (f > 0.5 && f < 300) fps = f;
   }
 
+  std::unique_ptr<pipeline::SignClassificationModel> model;
+  if (!opt.model_path.empty())
+    model = std::make_unique<pipeline::SignClassificationModel>(loadSignModel(opt.model_path));
+
   std::unique_ptr<pipeline::SignDetector> detector;
   if (opt.detector == "ga")
     detector = pipeline::makeGaSignDetector(pipeline::SignDetectorParams{}, opt.seed);
@@ -507,7 +543,9 @@ int runDetect(const DetectOptions& opt) {
 
   std::vector<std::string> entries;
   std::vector<Skipped> skipped;
-  std::vector<double> ms;
+  std::vector<double> ms, classify_ms;
+  ground_truth::ClassificationAccumulator cls;  // matched signs of mapped GTSDB classes
+  long cls_unmapped = 0;                        // matched signs of classes not in the catalog
   std::map<SignShape, long> det_count = {{SignShape::kCircle, 0}, {SignShape::kTriangle, 0}};
   std::map<SignShape, ShapeEval> eval_totals = {{SignShape::kCircle, {}},
                                                 {SignShape::kTriangle, {}}};
@@ -538,7 +576,12 @@ int runDetect(const DetectOptions& opt) {
     if (frame >= 0) e["frame"] = frame;
     e["width"] = img.cols;
     e["height"] = img.rows;
-    e["signs"] = signsJson(r.signs, is_video);
+    if (model) {
+      const auto tc = Clock::now();
+      model->classify(r.signs);
+      classify_ms.push_back(msSince(tc));
+    }
+    e["signs"] = signsJson(r.signs, is_video, model != nullptr);
     entries.push_back(e.dump());
 
     const std::vector<GtBox>* boxes = nullptr;
@@ -559,6 +602,15 @@ int runDetect(const DetectOptions& opt) {
       ev = evaluateImage(*boxes, r.signs, opt.min_iou);
       for (const SignShape s : kShapes) eval_totals[s].add(ev->by_shape[s]);
       for (const auto& b : *boxes) other_signs += gtsdbTarget(b.class_id) ? 0 : 1;
+      if (model)
+        for (size_t d = 0; d < r.signs.size(); ++d) {
+          if (ev->matched_gt[d] < 0) continue;
+          const int truth = gtsdbToCatalog((*boxes)[size_t(ev->matched_gt[d])].class_id);
+          if (truth < 0)
+            ++cls_unmapped;
+          else
+            cls.addSample(r.signs[d].shape, truth, r.signs[d].class_id);
+        }
     }
 
     if (opt.annotate) {
@@ -672,6 +724,11 @@ int runDetect(const DetectOptions& opt) {
                        {"total", det_count[SignShape::kCircle] + det_count[SignShape::kTriangle]}};
   const auto [median, p95] = medianP95(ms);
   sum["ms_per_image"] = {{"median", rate(median)}, {"p95", rate(p95)}};
+  if (model) {
+    const auto [cm, cp] = medianP95(classify_ms);
+    sum["classification_model"] = opt.model_path + " (" + model->name() + ")";
+    sum["ms_classification_per_image"] = {{"median", rate(cm)}, {"p95", rate(cp)}};
+  }
   sum["total_s"] = total_s;
   sum["score"] =
       "radial symmetry score / maximum (36 circle, 27 triangle), 0..1; null when the detector "
@@ -698,10 +755,34 @@ int runDetect(const DetectOptions& opt) {
     ev["other_signs"] = other_signs;  // don't-care: not red-rimmed circles or triangles
     ev["fp_per_image"] = rate(ratio(all.fp, read));
     ev["gt_images_not_read"] = gt_not_read;
+    if (model) {
+      auto part = [](const ground_truth::ClassificationTotals& t) {
+        return Json{{"n", t.n},
+                    {"correct", t.correct},
+                    {"unknown", t.unknown},
+                    {"error_rate", rate(t.errorRate())}};
+      };
+      ev["classification"] = {
+          {"model", opt.model_path + " (" + model->name() + ")"},
+          {"mapping", "GTSDB classes with a Turkish counterpart (harness/src/detect.cpp)"},
+          {"circle", part(cls.totals(SignShape::kCircle))},
+          {"triangle", part(cls.totals(SignShape::kTriangle))},
+          {"overall", part(cls.overall())},
+          {"matched_unmapped", cls_unmapped}};
+    }
     sum["evaluation"] = ev;
   }
 
   fs::create_directories(out_dir);
+  if (model && evaluate) {
+    std::map<int, std::string> keys;
+    for (const auto& c : sim::signCatalog()) keys[c.id] = c.key;
+    for (const SignShape s : kShapes)
+      if (model->has(s))
+        writeFileAtomically(
+            out_dir / (std::string("classification_confusion_") + pipeline::toString(s) + ".csv"),
+            ground_truth::confusionCsv(cls.confusion(s), model->part(s).class_ids, keys));
+  }
   writeFileAtomically(out_dir / "signs.json", joinArray(entries));
   writeFileAtomically(out_dir / "summary.json", sum.dump(2) + "\n");
 
@@ -741,6 +822,16 @@ int runDetect(const DetectOptions& opt) {
     row("circle", eval_totals[SignShape::kCircle]);
     row("triangle", eval_totals[SignShape::kTriangle]);
     row("overall", all);
+    if (model) {
+      const auto t = cls.overall();
+      std::cout << "classification of matched signs in the Turkish catalog: "
+                << cls.totals(SignShape::kCircle).n << " circles, "
+                << cls.totals(SignShape::kTriangle).n << " triangles; error "
+                << pct(cls.totals(SignShape::kCircle).errorRate()) << " / "
+                << pct(cls.totals(SignShape::kTriangle).errorRate()) << ", overall "
+                << pct(t.errorRate()) << " (" << cls_unmapped
+                << " matched signs of other classes)\n";
+    }
   }
   std::cout << "wrote signs.json and summary.json" << (opt.annotate ? " and annotated/" : "")
             << " to " << opt.out_dir << "\n";

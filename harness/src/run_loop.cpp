@@ -21,6 +21,7 @@
 #include "ades/ground_truth/lane_ground_truth.hpp"
 #include "ades/ground_truth/sign_ground_truth.hpp"
 #include "ades/harness/scenario_world.hpp"
+#include "ades/harness/sign_training.hpp"
 #include "ades/pipeline/lane_detection.hpp"
 #include "ades/sim/sign_catalog.hpp"
 #include "atomic_write.hpp"
@@ -52,6 +53,21 @@ StageTiming summarize(std::vector<double> v) {
 
 void writeAtomically(const fs::path& final_path, const std::string& text) {
   writeFileAtomically(final_path, text);
+}
+
+// confusion_{circle,triangle}.{csv,png}: rows in the model's class order.
+void writeConfusion(const pipeline::SignClassificationModel& model,
+                    const ground_truth::ClassificationAccumulator& acc, const fs::path& dir) {
+  std::map<int, std::string> keys;
+  for (const auto& c : sim::signCatalog()) keys[c.id] = c.key;
+  for (const auto shape : {pipeline::SignShape::kCircle, pipeline::SignShape::kTriangle}) {
+    if (!model.has(shape)) continue;
+    const auto& ids = model.part(shape).class_ids;
+    const std::string stem = std::string("confusion_") + pipeline::toString(shape);
+    const auto& m = acc.confusion(shape);
+    writeAtomically(dir / (stem + ".csv"), ground_truth::confusionCsv(m, ids, keys));
+    writePngAtomically(dir / (stem + ".png"), renderConfusionImage(m, ids, keys));
+  }
 }
 
 nlohmann::json rate(double v) {
@@ -86,6 +102,23 @@ nlohmann::json signsJson(const ground_truth::SignScoreAccumulator& a) {
             {"false_tracks", a.falseTracks()}}}};
 }
 
+// Tables 5.3/5.4 on properly detected signs, Table 5.5 (system) on every target view.
+nlohmann::json classificationJson(const RunResult& r) {
+  auto part = [](const ground_truth::ClassificationTotals& t) {
+    return nlohmann::json{{"n", t.n},
+                          {"correct", t.correct},
+                          {"unknown", t.unknown},
+                          {"error_rate", rate(t.errorRate())},
+                          {"system_views", t.system_gt},
+                          {"system_error_rate", rate(t.systemErrorRate())}};
+  };
+  const auto& a = r.classification;
+  return {{"circle", part(a.totals(pipeline::SignShape::kCircle))},
+          {"triangle", part(a.totals(pipeline::SignShape::kTriangle))},
+          {"overall", part(a.overall())},
+          {"model", r.classification_model}};
+}
+
 nlohmann::json detectionsJson(const std::vector<pipeline::SignDetection>& d,
                               const ground_truth::SignFrameScore& score) {
   nlohmann::json out = nlohmann::json::array();
@@ -99,6 +132,12 @@ nlohmann::json detectionsJson(const std::vector<pipeline::SignDetection>& d,
                    {"symmetry_score", d[i].symmetry_score},
                    {"track_id", d[i].track_id},
                    {"outcome", outcome}});
+    if (d[i].class_id >= 0) {
+      const sim::SignClass* c = sim::findSignClass(d[i].class_id);
+      out.back()["class_id"] = d[i].class_id;
+      out.back()["class"] = c ? c->key : std::string();
+      out.back()["class_score"] = d[i].class_score;
+    }
   }
   return out;
 }
@@ -110,9 +149,11 @@ void drawDetections(cv::Mat& img, const std::vector<pipeline::SignDetection>& d,
     const cv::Scalar colour = fp ? cv::Scalar(0, 0, 255) : cv::Scalar(255, 0, 255);
     const cv::Rect r(d[i].bbox);
     cv::rectangle(img, r, colour, 1);
-    char label[32];
-    std::snprintf(label, sizeof label, "%c%d",
-                  d[i].shape == pipeline::SignShape::kCircle ? 'C' : 'T', d[i].track_id);
+    char label[64];
+    const sim::SignClass* c = d[i].class_id >= 0 ? sim::findSignClass(d[i].class_id) : nullptr;
+    std::snprintf(label, sizeof label, "%c%d %s",
+                  d[i].shape == pipeline::SignShape::kCircle ? 'C' : 'T', d[i].track_id,
+                  c ? c->key.c_str() : "");
     cv::putText(img, label, {r.x, std::max(8, r.y - 2)}, cv::FONT_HERSHEY_SIMPLEX, 0.3, colour, 1,
                 cv::LINE_AA);
   }
@@ -258,6 +299,7 @@ const char* const kStages[] = {"sim",
                                "lanes_classical",
                                "sign_detection",
                                "sign_detection_peer",
+                               "sign_classification",
                                "score",
                                "total"};
 
@@ -276,6 +318,7 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
                    {"views_counted", res.sign_views_counted}};
   m["signs"] = signsJson(res.signs);
   m["signs_peer"] = signsJson(res.signs_peer);
+  m["classification"] = classificationJson(res);
   nlohmann::json tj = nlohmann::json::object();
   for (const char* k : kStages) {
     const auto it = res.timing.find(k);
@@ -316,6 +359,8 @@ void listNumbers(const nlohmann::json& j, const std::string& prefix,
 RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   RunResult res;
   res.scenario = sc.name;
+  if (opt.sign_model)
+    res.classification_model = opt.sign_model_path + " (" + opt.sign_model->name() + ")";
   const double dt = 1.0 / pipeline::kFrameRateHz;
   res.frames_planned = static_cast<long>(std::floor(sc.duration_s / dt + 1e-9));
   if (opt.max_frames >= 0) res.frames_planned = std::min(res.frames_planned, opt.max_frames);
@@ -405,8 +450,13 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     times["lanes_classical"].push_back(msSince(t));
 
     t = Clock::now();
-    const pipeline::SignResult rs = sign_detector->detect(frame);
+    pipeline::SignResult rs = sign_detector->detect(frame);
     times["sign_detection"].push_back(msSince(t));
+    if (opt.sign_model) {
+      t = Clock::now();
+      opt.sign_model->classify(rs.signs);
+      times["sign_classification"].push_back(msSince(t));
+    }
     pipeline::SignResult rp;
     if (peer_detector) {
       t = Clock::now();
@@ -421,6 +471,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     res.classical.add(scl);
     const auto ss = ground_truth::scoreSigns(sign_gt, rs.signs);
     res.signs.add(sign_gt, rs.signs, ss);
+    if (opt.sign_model) res.classification.add(sign_gt, rs.signs, ss);
     ground_truth::SignFrameScore sp;
     if (peer_detector) {
       sp = ground_truth::scoreSigns(sign_gt, rp.signs);
@@ -503,6 +554,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     writeAtomically(out_dir / "frames.csv", csv.str());
     writeAtomically(out_dir / "ground_truth.jsonl", gt_lines.str());
     writeAtomically(out_dir / "detections.jsonl", det_lines.str());
+    if (opt.sign_model) writeConfusion(*opt.sign_model, res.classification, out_dir);
     writeAtomically(out_dir / "metrics.json", res.metrics_json);
   }
   return res;
@@ -590,6 +642,21 @@ void printSummary(const RunResult& r, std::ostream& os) {
          << pct(t.precision()) << std::setw(12)
          << (std::to_string(tr.detected) + "/" + std::to_string(tr.gt)) << "\n";
     }
+  }
+  if (!r.classification_model.empty()) {
+    os << "\nclassification: " << r.classification_model << "\n"
+       << std::left << std::setw(16) << "" << std::right << std::setw(7) << "n" << std::setw(9)
+       << "correct" << std::setw(9) << "unknown" << std::setw(8) << "error" << std::setw(14)
+       << "system error"
+       << "\n";
+    const std::pair<const char*, ground_truth::ClassificationTotals> rows[] = {
+        {"circle", r.classification.totals(pipeline::SignShape::kCircle)},
+        {"triangle", r.classification.totals(pipeline::SignShape::kTriangle)},
+        {"overall", r.classification.overall()}};
+    for (const auto& [name, t] : rows)
+      os << std::left << std::setw(16) << name << std::right << std::setw(7) << t.n << std::setw(9)
+         << t.correct << std::setw(9) << t.unknown << std::setw(8) << pct(t.errorRate())
+         << std::setw(14) << pct(t.systemErrorRate()) << "\n";
   }
   os << "\n"
      << std::left << std::setw(20) << "timing (ms)" << std::right << std::setw(10) << "median"

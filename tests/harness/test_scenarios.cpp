@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "ades/harness/run_loop.hpp"
+#include "ades/harness/sign_training.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,6 +35,13 @@ TEST_P(ScenarioRun, MeetsItsExpectations) {
   // night masks) only when the scenario expects something of it.
   opt.sign_peer = std::any_of(sc.expectations.begin(), sc.expectations.end(),
                               [](const auto& x) { return x.metric.rfind("signs_peer.", 0) == 0; });
+  // The committed default model classifies when a scenario expects classification figures.
+  if (std::any_of(sc.expectations.begin(), sc.expectations.end(),
+                  [](const auto& x) { return x.metric.rfind("classification.", 0) == 0; })) {
+    opt.sign_model_path = std::string(ADES_MODEL_DIR) + "/default.model";
+    opt.sign_model = std::make_shared<const pipeline::SignClassificationModel>(
+        loadSignModel(opt.sign_model_path));
+  }
   const RunResult r = runScenario(sc, opt);
   EXPECT_FALSE(r.ended_early);
   EXPECT_EQ(r.frames, r.frames_planned);

@@ -22,7 +22,10 @@ struct DetectOptions {
   long max_frames = -1;         ///< videos: frames to read at most; -1 all
   double min_iou = 0.5;         ///< evaluation: a detection matches a sign at this IoU or more
   bool annotate = false;        ///< also write annotated images (or an MP4) into annotated/
-  bool progress = true;         ///< progress lines on stderr
+  /// Sign classification model (`ades train`) for the detections (GA or peer); empty: none.
+  /// With --gt, the German classes that exist in the Turkish catalog are scored.
+  std::string model_path;
+  bool progress = true;  ///< progress lines on stderr
 };
 
 /// Runs the detector; returns the process exit code (0 ok). Throws DetectInputError for

@@ -2,13 +2,16 @@
 /// The run loop: per frame, step SUMO, render, compute ground truth, detect, score.
 #include <functional>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "ades/ground_truth/lane_scoring.hpp"
+#include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
 #include "ades/pipeline/sign_detection.hpp"
+#include "ades/pipeline/sign_model.hpp"
 #include "ades/pipeline/sign_peers.hpp"
 #include "ades/sim/scenario.hpp"
 
@@ -25,6 +28,9 @@ struct RunOptions {
   pipeline::SignDetectorParams sign_params;  ///< the thesis' sign detector (seeded by the scenario)
   pipeline::PeerSignParams peer_params;      ///< the HoughCircles / approxPolyDP peer
   bool sign_peer = true;                     ///< also run and score the peer
+  /// Chapter 5: classifies the thesis detector's signs and scores them; none: no classification.
+  std::shared_ptr<const pipeline::SignClassificationModel> sign_model;
+  std::string sign_model_path;  ///< reported in metrics.json classification.model
 };
 
 /// Median and 95th percentile of a stage's per-frame time.
@@ -46,10 +52,12 @@ struct RunResult {
   long sign_views_counted = 0;                    ///< of those, counted (large and visible enough)
   ground_truth::SignScoreAccumulator signs;       ///< the thesis' detector
   ground_truth::SignScoreAccumulator signs_peer;  ///< the peer (empty when not run)
-  std::map<std::string, StageTiming> timing;      ///< keys as in metrics.json timing_ms
-  double loop_fps = 0.0;     ///< frames / time in the loop (all stages, no video)
-  std::string out_dir;       ///< where outputs went (empty when none)
-  std::string metrics_json;  ///< the metrics.json text
+  ground_truth::ClassificationAccumulator classification;  ///< empty without a model
+  std::string classification_model;           ///< model path and name; empty without a model
+  std::map<std::string, StageTiming> timing;  ///< keys as in metrics.json timing_ms
+  double loop_fps = 0.0;                      ///< frames / time in the loop (all stages, no video)
+  std::string out_dir;                        ///< where outputs went (empty when none)
+  std::string metrics_json;                   ///< the metrics.json text
 };
 
 /// Runs a scenario. Throws sim::NetworkBuildError, sim::SumoError, renderer::RenderError or

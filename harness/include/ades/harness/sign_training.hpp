@@ -40,22 +40,24 @@ struct SignSample {
 
 struct SignDataset {
   std::vector<SignSample> samples;
-  /// Counted target views (of either split) on the kept frames, per shape: with the samples
-  /// (the detected ones) they give Table 5.5's detection + classification error.
+  /// Counted target views on the kept frames, per shape: target_views of both splits,
+  /// held_out_target_views of the held-out split alone. With the samples (the detected ones)
+  /// they give Table 5.5's detection + classification error.
   std::map<pipeline::SignShape, long> target_views, held_out_target_views;
   double detect_ms_median = 0.0;  ///< ms per frame of detection + extraction while rendering
 };
 
 struct SignDatasetOptions {
   std::string base_scenario;       ///< scenario whose road, camera and sensor the scenes reuse
-  int scenes = 12;                 ///< training scenes
-  int test_scenes = 4;             ///< held-out scenes (their own seeds and sign draws)
+  int scenes = 20;                 ///< training scenes
+  int test_scenes = 5;             ///< held-out scenes (their own seeds and sign draws)
   std::uint32_t seed = 1;          ///< every scene's seed and every sign draw derive from it
   int frame_step = 2;              ///< keep every Nth frame's crops (neighbours are near-copies)
-  double sign_spacing_m = 20.0;    ///< m between signs along the road
+  double sign_spacing_m = 15.0;    ///< m between signs along the route
   long max_frames_per_scene = -1;  ///< -1: the base scenario's duration
-  /// Presets cycled over the scenes; empty: sunny, overcast, shadows (the detector's thesis
-  /// default finds nothing at dusk and little at night, so those scenes add few crops).
+  /// Presets cycled over the scenes (traffic of 0, 8, 16 vehicles/km changes every full cycle);
+  /// empty: day, sunny, overcast (the detector's thesis default finds nothing at dusk and
+  /// little at night, so those scenes add few crops).
   std::vector<std::string> lighting;
   bool progress = true;
 };
@@ -71,7 +73,9 @@ void writeSignDataset(const SignDataset& d, const std::string& dir);
 /// Throws TrainInputError naming the file, line and field.
 SignDataset readSignDataset(const std::string& dir);
 
-/// A feature + classifier pair, written "grid+delta_rule", "surf+svm_poly", "hog+svm_linear".
+/// A feature + classifier pair, written "grid+delta_rule", "surf+svm_poly", "hog+svm_linear",
+/// optionally with settings that differ from the defaults: "grid+delta_rule:alpha=2,epochs=500"
+/// (networks: alpha, lr, epochs, hidden; SVMs: c, degree, gamma).
 struct ModelSpec {
   pipeline::SignFeatureParams features;
   pipeline::ClassifierParams classifier;
@@ -88,8 +92,13 @@ struct SignEvaluation {
 SignEvaluation evaluateModel(const pipeline::SignClassificationModel& model,
                              const std::vector<const SignSample*>& samples);
 
-/// Trains one model (both shapes) on the non-held-out samples of d.
-pipeline::SignClassificationModel trainModel(const SignDataset& d, const ModelSpec& spec);
+/// Trains one model on the non-held-out samples of d: a part per shape in `shapes` that has
+/// samples. progress: a line per shape on stderr before and after its training.
+pipeline::SignClassificationModel trainModel(
+    const SignDataset& d, const ModelSpec& spec,
+    const std::vector<pipeline::SignShape>& shapes = {pipeline::SignShape::kCircle,
+                                                      pipeline::SignShape::kTriangle},
+    bool progress = false);
 
 struct TrainOptions {
   SignDatasetOptions data;
@@ -99,6 +108,11 @@ struct TrainOptions {
   std::string out_dir = "out/train";  ///< <spec>.model, report.json, confusion_*.{csv,png}
   bool progress = true;
 };
+/// The dataset of `ades train` and the chapter-5 tables: read from options.dataset_dir when it
+/// holds samples.csv, else rendered from options.data and written to dataset_dir (or
+/// <out_dir>/dataset). dir_used: where it was read from or written to.
+SignDataset loadOrRenderSignDataset(const TrainOptions& options, std::string* dir_used = nullptr);
+
 /// Renders (or reads) the dataset, trains every spec, evaluates on the held-out split, prints a
 /// summary and writes the outputs.
 void runTrain(const TrainOptions& options, std::ostream& os);

@@ -31,7 +31,9 @@ struct NnParams {
   int epochs = 3000;           ///< Tables 5.1, 5.2 (Levenberg-Marquardt: iterations, capped below)
   int hidden = 32;             ///< backprop hidden neurons (ours; the thesis gives none)
   double momentum = 0.0;       ///< backprop momentum (ours; AForge's default 0)
-  double init_range = 1.0;     ///< initial weights uniform in [-init_range, init_range] (ours)
+  /// Initial weights uniform in [-init_range, init_range] (ours: 1.0 drives neurons fed 144
+  /// binary inputs into the sigmoid's flat end, where they stay).
+  double init_range = 0.1;
   int lm_max_iterations =
       100;              ///< Levenberg-Marquardt iterations at most (ours: it converges fast)
   bool shuffle = true;  ///< visit samples in a seeded random order each epoch (ours)
