@@ -15,6 +15,7 @@
 #include "ades/harness/run_loop.hpp"
 #include "ades/harness/scenario_world.hpp"
 #include "ades/harness/sign_tables.hpp"
+#include "ades/harness/sign_training.hpp"
 #include "ades/renderer/renderer.hpp"
 #include "ades/renderer/sign_textures.hpp"
 #include "ades/sim/environment.hpp"
@@ -151,6 +152,14 @@ int main(int argc, char** argv) {
   run->add_flag("--no-peer", no_peer,
                 "Skip the peer sign detector (HoughCircles / approxPolyDP); signs_peer stays "
                 "empty");
+  std::string model_path;
+  run->add_option("--model", model_path,
+                  "Sign classification model (from `ades train`) for the GA's detections; "
+                  "default: models/default.model of the source tree when present")
+      ->check(CLI::ExistingFile);
+  bool no_classify = false;
+  run->add_flag("--no-classify", no_classify,
+                "Skip sign classification; metrics.json classification stays empty");
   run->add_flag("-q,--quiet", quiet, "No progress output on stderr");
 
   std::string render_scenario, render_out;
@@ -225,9 +234,69 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   detect->add_option("--min-iou", detect_opt.min_iou, "Evaluation IoU threshold (default 0.5)")
       ->check(CLI::Range(0.01, 1.0));
+  detect
+      ->add_option("--model", detect_opt.model_path,
+                   "Sign classification model (from `ades train`): fills each sign's class; "
+                   "with --gt, scores the GTSDB classes that exist in the Turkish catalog")
+      ->check(CLI::ExistingFile);
   detect->add_flag("--annotate", detect_opt.annotate,
                    "Also write OUT/annotated/: STEM.png per image, or STEM.mp4 for a video");
   detect->add_flag("-q,--quiet", detect_quiet, "No progress output on stderr");
+
+  ades::harness::TrainOptions train_opt;
+  train_opt.data.base_scenario = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
+  int train_epochs = 0;
+  bool train_quiet = false;
+  CLI::App* train = app.add_subcommand(
+      "train",
+      "Thesis Chapter 5: train sign classifiers on 'imperfect instances' - the 64x64 interiors "
+      "that the real detection path (GA, radial symmetry, extraction) cuts from rendered "
+      "frames. Renders training and held-out scenes from the base scenario (its signs replaced "
+      "by red-rimmed targets of every class equally often, with random size, fade, tilt, yaw "
+      "and side; lighting cycled; traffic 0, 8, 16 vehicles/km), keeps every detection matched "
+      "to a target, trains each --models spec (FEATURE+CLASSIFIER[:key=value,...]; features "
+      "grid, polar, surf, hog; classifiers delta_rule, backprop, lm, svm_linear, svm_poly, "
+      "svm_rbf; settings alpha, lr, epochs, hidden or c, degree, gamma) on the training scenes "
+      "and scores it on the held-out ones. Writes OUT/dataset/ (samples.csv, crops.png, "
+      "views.json; or to --dataset), OUT/<spec>.model, OUT/confusion_<spec>_<shape>.{csv,png} "
+      "and OUT/report.json, and prints a summary. Exit codes: 0 ok, 1 failed, 2 bad input "
+      "(dataset files, model spec, usage).");
+  train->add_option("--out", train_opt.out_dir, "Output folder (default out/train)");
+  train->add_option("--dataset", train_opt.dataset_dir,
+                    "Dataset folder: read when it holds samples.csv, else rendered into it "
+                    "(default: OUT/dataset, always rendered)");
+  train
+      ->add_option("--scenario", train_opt.data.base_scenario,
+                   "Base scenario: road, camera, sensor (default straight_day)")
+      ->check(CLI::ExistingFile);
+  train->add_option("--scenes", train_opt.data.scenes, "Training scenes (default 20)")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--test-scenes", train_opt.data.test_scenes, "Held-out scenes (default 5)")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--seed", train_opt.data.seed, "Seed of every scene and sign draw (default 1)");
+  train
+      ->add_option("--frame-step", train_opt.data.frame_step,
+                   "Keep the crops of every Nth frame (default 2); the detector sees all")
+      ->check(CLI::PositiveNumber);
+  train
+      ->add_option("--spacing", train_opt.data.sign_spacing_m,
+                   "m between signs along the route (default 15)")
+      ->check(CLI::PositiveNumber);
+  train
+      ->add_option("--lighting", train_opt.data.lighting,
+                   "Lighting presets cycled over the scenes (default day sunny overcast)")
+      ->check(CLI::IsMember(ades::sim::lightingPresetNames()));
+  train
+      ->add_option("--frames", train_opt.data.max_frames_per_scene,
+                   "At most N frames per scene (default: the scenario's duration)")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--models", train_opt.models, "Model specs to train (default grid+delta_rule)");
+  CLI::Option* train_epochs_opt =
+      train
+          ->add_option("--epochs", train_epochs,
+                       "Epochs of every network (default: the spec's, 3000 as in the thesis)")
+          ->check(CLI::PositiveNumber);
+  train->add_flag("-q,--quiet", train_quiet, "No progress output on stderr");
 
   CLI::App* bench = app.add_subcommand(
       "bench",
@@ -244,15 +313,35 @@ int main(int argc, char** argv) {
       "fixed scenario set (default straight_day, shadows_noon, red_clutter). Prints the tables "
       "in the thesis' layout with our measured rows (ms per frame on one core, true "
       "positives, misses, false positives per 100 frames, precision) beside the thesis' "
-      "figures, and writes table_4_1.{md,csv}, table_4_2.{md,csv} and tables_4.json.");
+      "figures, and writes table_4_1.{md,csv}, table_4_2.{md,csv} and tables_4.json. "
+      "Chapter 5 (--chapter 5): Tables 5.1-5.5 - on one dataset of `ades train` (--dataset, or "
+      "rendered with its defaults into OUT/dataset) the networks' training error for the "
+      "thesis' parameter columns (feature, sigmoid alpha) plus backprop, Levenberg-Marquardt "
+      "and the polar features, the held-out error and ms per sign of NN / SVM (poly 3) with "
+      "grid / SURF features plus linear and RBF SVMs and HOG + linear SVM, and the system "
+      "error of detection and classification together; writes table_5_{1..5}.{md,csv} and "
+      "tables_5.json.");
+  tables->add_option("--chapter", chapter, "Thesis chapter: 4 (default) or 5")
+      ->check(CLI::IsMember({4, 5}));
   tables
-      ->add_option("--chapter", chapter, "Thesis chapter (4; chapter 5 comes with classification)")
-      ->check(CLI::IsMember({4}));
-  tables->add_option("--scenarios", tables_opt.scenarios, "Scenario files (default: the set above)")
+      ->add_option("--scenarios", tables_opt.scenarios,
+                   "Chapter 4: scenario files (default: the set above)")
       ->check(CLI::ExistingFile);
-  tables->add_option("--frames", tables_opt.max_frames, "At most N frames per scenario")
+  tables
+      ->add_option("--frames", tables_opt.max_frames,
+                   "At most N frames per scenario (chapter 5: per rendered scene)")
       ->check(CLI::NonNegativeNumber);
   tables->add_option("--out", tables_opt.out_dir, "Output folder (default out/tables)");
+  ades::harness::Chapter5TableOptions tables5_opt;
+  tables->add_option("--dataset", tables5_opt.train.dataset_dir,
+                     "Chapter 5: dataset folder of `ades train` (read when it holds "
+                     "samples.csv, else rendered into it)");
+  int tables5_epochs = 0;
+  CLI::Option* tables5_epochs_opt =
+      tables
+          ->add_option("--epochs", tables5_epochs,
+                       "Chapter 5: epochs of every network (default 3000, as in the thesis)")
+          ->check(CLI::PositiveNumber);
   tables->add_flag("-q,--quiet", bench_quiet, "No progress output on stderr");
   ades::harness::LightingSweepOptions sweep_opt;
   sweep_opt.scenario = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
@@ -286,6 +375,15 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) {
       opt.sign_peer = !no_peer;
+      if (model_path.empty() && !no_classify) {
+        const std::filesystem::path def = std::filesystem::path(ADES_MODEL_DIR) / "default.model";
+        if (std::filesystem::exists(def)) model_path = def.string();
+      }
+      if (!model_path.empty() && !no_classify) {
+        opt.sign_model = std::make_shared<const ades::pipeline::SignClassificationModel>(
+            ades::harness::loadSignModel(model_path));
+        opt.sign_model_path = model_path;
+      }
       if (sign_binarization == "bad-light")
         opt.sign_params.binarization = opt.peer_params.binarization =
             ades::pipeline::badLightBinarization();
@@ -294,6 +392,29 @@ int main(int argc, char** argv) {
     if (render->parsed())
       return renderCommand(render_scenario, render_out, render_every, render_frames, quiet);
     if (strip->parsed()) return stripCommand(strip_scenario, strip_out, strip_frame);
+    if (tables->parsed() && chapter == 5) {
+      cv::setNumThreads(1);  // ms per sign on one core, as the thesis' tables time it
+      if (!tables_opt.scenarios.empty()) {
+        std::cerr << "ades bench tables: --scenarios is for chapter 4; chapter 5 renders from "
+                     "straight_day (or reads --dataset)\n";
+        return kExitBadInput;
+      }
+      tables5_opt.out_dir = tables_opt.out_dir;
+      tables5_opt.train.out_dir = tables_opt.out_dir;  // a rendered dataset goes to OUT/dataset
+      tables5_opt.train.data.base_scenario = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
+      tables5_opt.train.data.max_frames_per_scene = tables_opt.max_frames;
+      if (*tables5_epochs_opt) tables5_opt.train.epochs = tables5_epochs;
+      tables5_opt.train.progress = !bench_quiet;
+      ades::harness::runChapter5Tables(tables5_opt, std::cout);
+      return 0;
+    }
+    if (train->parsed()) {
+      cv::setNumThreads(1);  // ms per sign on one core
+      if (*train_epochs_opt) train_opt.epochs = train_epochs;
+      train_opt.progress = !train_quiet;
+      ades::harness::runTrain(train_opt, std::cout);
+      return 0;
+    }
     if (tables->parsed()) {
       cv::setNumThreads(1);  // ms per frame on one core, as the speed targets are stated
       if (tables_opt.scenarios.empty())
@@ -335,6 +456,12 @@ int main(int argc, char** argv) {
     return kExitRunFailed;
   } catch (const ades::harness::DetectInputError& e) {
     std::cerr << "ades detect: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ades::harness::TrainInputError& e) {
+    std::cerr << "ades: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ades::pipeline::ModelFormatError& e) {
+    std::cerr << "ades: model: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "ades: " << e.what() << "\n";
