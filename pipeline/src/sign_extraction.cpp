@@ -148,14 +148,35 @@ bool extractSign(const cv::Mat& bgr, const cv::Rect2d& bbox, SignShape shape, do
   labelColours(corrected, kBlackWhite, labels, p.space);
   cv::Mat white = labels == kWhiteLabel;  // 255 white, 0 non-white
 
+  // Keep the circle of radius circle_mask_radius or the Figure 4.16 triangle; the rest is white.
+  cv::Mat mask = cv::Mat::zeros(n, n, CV_8UC1);
+  if (shape == SignShape::kCircle) {
+    const double cc = (n - 1) / 2.0, rr = double(p.circle_mask_radius) * p.circle_mask_radius;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        if ((x - cc) * (x - cc) + (y - cc) * (y - cc) <= rr) mask.at<uchar>(y, x) = 255;
+  } else {
+    cv::fillConvexPoly(mask, triangleMask(p), cv::Scalar(255));
+  }
+  // The fill's barrier (floodFill's mask is 2 px larger): the interior deeper than
+  // fill_depth_px.
+  cv::Mat barrier = cv::Mat::zeros(n + 2, n + 2, CV_8UC1);
+  if (p.fill_depth_px > 0) {
+    cv::Mat core;
+    cv::erode(mask, core,
+              cv::getStructuringElement(cv::MORPH_ELLIPSE,
+                                        {2 * p.fill_depth_px + 1, 2 * p.fill_depth_px + 1}));
+    core.copyTo(barrier(cv::Rect(1, 1, n, n)));
+  }
+
   // Figure 4.16: the non-white surround (red rim and background) is filled white from the
   // upper-left corner. 4-connected, so the fill does not leak through a diagonal gap in the
   // white field into the pictogram (ours).
   const cv::Mat before = white.clone();
   auto fillFrom = [&](int x, int y) {
-    if (white.at<uchar>(y, x) == 0)
-      cv::floodFill(white, cv::Point(x, y), cv::Scalar(255), nullptr, cv::Scalar(), cv::Scalar(),
-                    4);
+    if (white.at<uchar>(y, x) == 0 && barrier.at<uchar>(y + 1, x + 1) == 0)
+      cv::floodFill(white, barrier, cv::Point(x, y), cv::Scalar(255), nullptr, cv::Scalar(),
+                    cv::Scalar(), 4);
   };
   fillFrom(0, 0);
   if (p.fill_from_edges)
@@ -167,7 +188,8 @@ bool extractSign(const cv::Mat& bgr, const cv::Rect2d& bbox, SignShape shape, do
     }
 
   // Sanity check: the fill must not have reached the middle of the sign, as it does when the
-  // pictogram touches the surround or the crop is dark all over (4.1.6).
+  // pictogram touches the surround or the crop is dark all over (4.1.6). With a fill depth
+  // the centre is out of its reach, so a mostly dark interior fails instead.
   const cv::Point2d c = centreOf(shape, p);
   long region = 0, reached = 0;
   const double r2 = p.centre_radius * p.centre_radius;
@@ -178,17 +200,12 @@ bool extractSign(const cv::Mat& bgr, const cv::Rect2d& bbox, SignShape shape, do
       if (before.at<uchar>(y, x) != white.at<uchar>(y, x)) ++reached;
     }
   if (region > 0 && reached > p.max_centre_filled * region) return false;
-
-  // Keep the circle of radius circle_mask_radius or the Figure 4.16 triangle; the rest is white.
-  cv::Mat mask = cv::Mat::zeros(n, n, CV_8UC1);
-  if (shape == SignShape::kCircle) {
-    const double cc = (n - 1) / 2.0, rr = double(p.circle_mask_radius) * p.circle_mask_radius;
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x)
-        if ((x - cc) * (x - cc) + (y - cc) * (y - cc) <= rr) mask.at<uchar>(y, x) = 255;
-  } else {
-    cv::fillConvexPoly(mask, triangleMask(p), cv::Scalar(255));
+  if (p.fill_depth_px > 0) {
+    const long inside = cv::countNonZero(mask);
+    const long dark = inside - cv::countNonZero(before & mask);  // labels before the fill
+    if (inside > 0 && dark > p.max_interior_dark * inside) return false;
   }
+
   interior.create(n, n, CV_8UC1);
   interior.setTo(255);
   white.copyTo(interior, mask);

@@ -257,6 +257,7 @@ SignShapeModel readPart(const FieldReader& r, const SignFeatureParams* expected)
   m.classifier = readClassifierParams(r.map("classifier_params"));
   m.class_ids = r.ints("class_ids");
   m.class_keys = r.strings("class_keys");
+  m.blank_class_id = r.i("blank_class_id");
   m.report = readReport(r.map("report"));
 
   // The extractor rebuilt from the fields must be the one trained with, in this build too.
@@ -311,10 +312,13 @@ TrainingReport SignClassificationModel::train(SignShape s, const std::vector<cv:
   std::vector<std::vector<float>> kept;
   std::vector<int> kept_ids;
   int skipped = 0;
+  std::map<int, int> all_count, blank_count;
   for (size_t i = 0; i < crops.size(); ++i) {
+    ++all_count[class_ids[i]];
     std::vector<float> f = extractSignFeatures(crops[i], features);
     if (f.empty()) {
       ++skipped;
+      ++blank_count[class_ids[i]];
       continue;
     }
     CV_Assert(int(f.size()) == length);
@@ -327,6 +331,14 @@ TrainingReport SignClassificationModel::train(SignShape s, const std::vector<cv:
   SignShapeModel m;
   m.features = features;
   m.classifier = classifier;
+  // A class whose crops are mostly blank is what a blank crop means (ours; the features are
+  // undefined there): the one with the most blank crops, if they are most of its crops.
+  int most = 0;
+  for (const auto& [id, k] : blank_count)
+    if (k > most && 2 * k >= all_count[id]) {
+      most = k;
+      m.blank_class_id = id;
+    }
   const std::set<int> distinct(kept_ids.begin(), kept_ids.end());
   m.class_ids.assign(distinct.begin(), distinct.end());
   for (const int id : m.class_ids) {
@@ -364,7 +376,11 @@ SignClassification SignClassificationModel::classify(const cv::Mat& crop, SignSh
   if (it == parts_.end()) return out;
   const SignShapeModel& m = it->second;
   const std::vector<float> f = extractSignFeatures(crop, m.features);
-  if (f.empty()) return out;
+  if (f.empty()) {
+    out.class_id = m.blank_class_id;  // -1 unless the model learnt a blank class
+    out.score = m.blank_class_id >= 0 ? 1.0f : 0.0f;
+    return out;
+  }
   out.has_features = true;
   std::vector<float> scores;
   m.clf->scores(f.data(), int(f.size()), scores);
@@ -413,6 +429,7 @@ std::string SignClassificationModel::serialize() const {
     fs << "feature_length" << featureLength(m.features);
     writeClassifierParams(fs, m.classifier);
     fs << "class_ids" << m.class_ids;
+    fs << "blank_class_id" << m.blank_class_id;
     fs << "class_keys"
        << "[";
     for (const std::string& k : m.class_keys) fs << k;

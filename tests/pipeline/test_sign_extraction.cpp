@@ -338,11 +338,30 @@ TEST(SignExtraction, SanityCheckRejectsAPictogramJoinedToTheRim) {
   DrawnCircle d = drawCircleSign(64);
   cv::rectangle(d.frame, cv::Rect(40, 30 + 16, 64, 32), kBlack, cv::FILLED);
   cv::Mat out;
-  EXPECT_FALSE(ap::extractSign(d.frame, d.bbox, ap::SignShape::kCircle, 0.5, out));
+  ap::ExtractionParams thesis;
+  thesis.fill_depth_px = 0;  // the fill goes as deep as it connects
+  EXPECT_FALSE(ap::extractSign(d.frame, d.bbox, ap::SignShape::kCircle, 0.5, out, thesis));
   // The same crop passes when the check is switched off (all of the centre may be reached).
-  ap::ExtractionParams p;
+  ap::ExtractionParams p = thesis;
   p.max_centre_filled = 1.0;
   EXPECT_TRUE(ap::extractSign(d.frame, d.bbox, ap::SignShape::kCircle, 0.5, out, p));
+}
+
+TEST(SignExtraction, FillDepthKeepsAPictogramJoinedToTheRim) {
+  // A thin black bar from the ring to the centre, like the no-turn signs' red bar: the
+  // thesis' fill erases it whole; with the default fill depth only its outer end goes.
+  DrawnCircle d = drawCircleSign(64);
+  const cv::Rect bar(d.bbox.x + 2, d.bbox.y + 30, 34, 5);  // from the ring to the middle
+  cv::rectangle(d.frame, bar, kBlack, cv::FILLED);
+  cv::Mat thesis_out, out;
+  ap::ExtractionParams thesis;
+  thesis.fill_depth_px = 0;
+  thesis.max_centre_filled = 1.0;
+  ASSERT_TRUE(ap::extractSign(d.frame, d.bbox, ap::SignShape::kCircle, 0.5, thesis_out, thesis));
+  ASSERT_TRUE(ap::extractSign(d.frame, d.bbox, ap::SignShape::kCircle, 0.5, out));
+  const cv::Rect core(20, 30, 12, 5);  // crop pixels of the bar inside the fill's reach
+  EXPECT_EQ(countEq(thesis_out, core, 0), 0);
+  EXPECT_EQ(countEq(out, core, 0), core.area());
 }
 
 TEST(SignExtraction, BrightnessCorrectionRescuesADimSign) {

@@ -181,15 +181,14 @@ TEST(SignModel, CropsWithoutFeaturesAreSkippedAndUnknown) {
   Set s = makeSet(circleClasses(), 8, 3);
   const cv::Mat white(64, 64, CV_8UC1, cv::Scalar(255));
   s.crops.push_back(white);
-  s.ids.push_back(104);
-  s.crops.push_back(white);
-  s.ids.push_back(999);  // its only crop gives no features: not a class of the model
+  s.ids.push_back(104);  // one blank crop among eight good ones: not a blank class
   const TrainingReport r = m.train(SignShape::kCircle, s.crops, s.ids, keys(), SignFeatureParams{},
                                    params(ClassifierKind::kSvmLinear));
-  EXPECT_EQ(r.skipped, 2);
+  EXPECT_EQ(r.skipped, 1);
   EXPECT_EQ(r.samples, 32);
-  EXPECT_EQ(m.part(SignShape::kCircle).report.skipped, 2);
+  EXPECT_EQ(m.part(SignShape::kCircle).report.skipped, 1);
   EXPECT_EQ(m.part(SignShape::kCircle).class_ids, (std::vector<int>{101, 104, 107, 111}));
+  EXPECT_EQ(m.part(SignShape::kCircle).blank_class_id, -1);
 
   const SignClassification c = m.classify(white, SignShape::kCircle);
   EXPECT_FALSE(c.has_features);
@@ -197,6 +196,29 @@ TEST(SignModel, CropsWithoutFeaturesAreSkippedAndUnknown) {
   EXPECT_EQ(c.index, -1);
   // No part for triangles: unknown.
   EXPECT_EQ(m.classify(s.crops[0], SignShape::kTriangle).class_id, -1);
+}
+
+TEST(SignModel, AClassOfMostlyBlankCropsIsWhatABlankCropMeans) {
+  SignClassificationModel m;
+  Set s = makeSet(circleClasses(), 8, 3);
+  const cv::Mat white(64, 64, CV_8UC1, cv::Scalar(255));
+  for (int i = 0; i < 3; ++i) {
+    s.crops.push_back(white);
+    s.ids.push_back(119);  // closed to all vehicles: an empty interior
+  }
+  s.crops.push_back(white);
+  s.ids.push_back(104);
+  m.train(SignShape::kCircle, s.crops, s.ids, keys(), SignFeatureParams{},
+          params(ClassifierKind::kSvmLinear));
+  EXPECT_EQ(m.part(SignShape::kCircle).blank_class_id, 119);
+  // Not a class of the classifier (no features to learn from), yet the answer for blanks.
+  EXPECT_EQ(m.part(SignShape::kCircle).class_ids, (std::vector<int>{101, 104, 107, 111}));
+  const SignClassification c = m.classify(white, SignShape::kCircle);
+  EXPECT_FALSE(c.has_features);
+  EXPECT_EQ(c.class_id, 119);
+  const auto back = SignClassificationModel::deserialize(m.serialize(), "mem");
+  EXPECT_EQ(back.part(SignShape::kCircle).blank_class_id, 119);
+  EXPECT_EQ(back.classify(white, SignShape::kCircle).class_id, 119);
 }
 
 TEST(SignModel, HugeMatchThresholdGivesUnknownButKeepsTheScore) {

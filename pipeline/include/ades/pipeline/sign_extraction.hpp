@@ -68,6 +68,15 @@ struct ExtractionParams {
   /// other non-white pixel of the crop's edge: a light background (sky) at the corner would
   /// otherwise stop it before the rim (ours).
   bool fill_from_edges = true;
+  /// The fill may enter the kept interior (circle / triangle mask) only this deep, px; 0: as
+  /// deep as it connects (the thesis). Ours: a pictogram touching the rim (the red bar of the
+  /// no-turn signs) or joined to it through a blurred gap was otherwise erased whole, leaving
+  /// an empty crop that Chapter 5 cannot classify.
+  int fill_depth_px = 4;
+  /// With fill_depth_px > 0 the fill cannot reach the centre, so the sanity check adds: at
+  /// most this share of the kept interior is non-white (a dark crop fails; bold "50" digits
+  /// cover under half; ours).
+  double max_interior_dark = 0.75;
 };
 
 /// The triangle mask of Figure 4.16 in crop pixels (crop_size square, vertex up): apex, lower

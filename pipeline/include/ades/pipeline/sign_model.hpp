@@ -29,9 +29,10 @@ class ModelFormatError : public std::runtime_error {
 
 /// What one classifier says about one crop.
 struct SignClassification {
-  int class_id = -1;   ///< catalog id; -1: unknown (below the match threshold) or no features
-  int index = -1;      ///< class index inside the model's class list; -1 as above
-  float score = 0.0f;  ///< best class score (see SignClassifier::scores)
+  /// Catalog id; -1: unknown (below the match threshold, or no features and no blank class).
+  int class_id = -1;
+  int index = -1;             ///< class index inside the model's class list; -1 as above
+  float score = 0.0f;         ///< best class score (see SignClassifier::scores)
   bool has_features = false;  ///< false when the crop gave no features (empty, all white)
 };
 
@@ -41,6 +42,9 @@ struct SignShapeModel {
   ClassifierParams classifier;
   std::vector<int> class_ids;           ///< catalog ids, index = classifier output
   std::vector<std::string> class_keys;  ///< catalog keys (for reports), same order
+  /// Catalog id given to crops without a black pixel: the class whose training crops were
+  /// mostly blank (closed to all vehicles has an empty interior); -1: such crops are unknown.
+  int blank_class_id = -1;
   std::shared_ptr<SignClassifier> clf;  ///< trained
   TrainingReport report;                ///< how training went
 };
