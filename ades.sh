@@ -4,7 +4,8 @@
 #   ./ades.sh test [ctest options]                 install, build, run the whole test suite
 #   ./ades.sh build                                install and build only
 # Environment: ADES_BUILD_DIR (default build), ADES_JOBS (default nproc),
-#              ADES_SKIP_SLOW=1 skips the scenario tests labelled "scenario".
+#              ADES_SKIP_SLOW=1 skips the tests labelled "scenario" (full scenario drives)
+#              and "slow" (the default model's retraining).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -51,7 +52,7 @@ case "$cmd" in
   test)
     build
     extra=()
-    [ "${ADES_SKIP_SLOW:-0}" = 1 ] && extra=(-LE scenario)
+    [ "${ADES_SKIP_SLOW:-0}" = 1 ] && extra=(-LE 'scenario|slow')
     cd "$build_dir"
     exec ctest --output-on-failure -j "$jobs" "${extra[@]}" "$@"
     ;;

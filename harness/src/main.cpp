@@ -290,7 +290,9 @@ int main(int argc, char** argv) {
       ->add_option("--frames", train_opt.data.max_frames_per_scene,
                    "At most N frames per scene (default: the scenario's duration)")
       ->check(CLI::NonNegativeNumber);
-  train->add_option("--models", train_opt.models, "Model specs to train (default grid+delta_rule)");
+  train->add_option("--models", train_opt.models,
+                    "Model specs to train, FEATURE+CLASSIFIER[:key=value,...] (default "
+                    "grid+backprop, the model committed as models/default.model)");
   CLI::Option* train_epochs_opt =
       train
           ->add_option("--epochs", train_epochs,

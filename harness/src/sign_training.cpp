@@ -541,8 +541,8 @@ namespace {
 
 const char* const kFeatureNames = "grid, polar, surf, hog";
 const char* const kClassifierNames = "delta_rule, backprop, lm, svm_linear, svm_poly, svm_rbf";
-const char* const kNnKeys = "alpha, lr, epochs, hidden";
-const char* const kSvmKeys = "c, degree, gamma";
+const char* const kNnKeys = "alpha, lr, epochs, hidden, threshold, grid_crop";
+const char* const kSvmKeys = "c, degree, gamma, threshold, grid_crop";
 
 std::string shortNumber(double v) {
   std::ostringstream s;
@@ -574,6 +574,10 @@ std::string ModelSpec::name() const {
     if (classifier.svm.gamma != def.svm.gamma)
       mods.push_back("gamma=" + shortNumber(classifier.svm.gamma));
   }
+  if (!std::isnan(classifier.match_threshold))
+    mods.push_back("threshold=" + shortNumber(classifier.match_threshold));
+  if (features.grid.crop_px != pipeline::GridFeatureParams{}.crop_px)
+    mods.push_back("grid_crop=" + std::to_string(features.grid.crop_px));
   for (size_t i = 0; i < mods.size(); ++i) s += (i ? "," : ":") + mods[i];
   return s;
 }
@@ -641,6 +645,10 @@ ModelSpec parseModelSpec(const std::string& text) {
       spec.classifier.svm.degree = positiveInt();
     } else if (!nn && key == "gamma") {
       spec.classifier.svm.gamma = positive();
+    } else if (key == "threshold") {
+      spec.classifier.match_threshold = v;  // any real: SVM margins may be negative
+    } else if (key == "grid_crop") {
+      spec.features.grid.crop_px = positiveInt();
     } else {
       throw TrainInputError(where + "unknown setting '" + key + "' " + accepted);
     }

@@ -197,7 +197,7 @@ void writeClassifierParams(cv::FileStorage& fs, const ClassifierParams& p) {
   fs << "svm"
      << "{";
   fs << "c" << p.svm.c << "degree" << p.svm.degree << "gamma" << p.svm.gamma << "coef0"
-     << p.svm.coef0;
+     << p.svm.coef0 << "standardize" << int(p.svm.standardize);
   fs << "}";
   fs << "match_threshold" << p.match_threshold;
   fs << "seed" << std::to_string(p.seed);
@@ -223,6 +223,7 @@ ClassifierParams readClassifierParams(const FieldReader& r) {
   p.svm.degree = svm.i("degree");
   p.svm.gamma = svm.d("gamma");
   p.svm.coef0 = svm.d("coef0");
+  p.svm.standardize = svm.i("standardize") != 0;
   p.match_threshold = r.d("match_threshold");
   p.seed = r.u64("seed");
   return p;

@@ -59,7 +59,22 @@ class SvmClassifier final : public SignClassifier {
     for (const int c : count) CV_Assert(c > 0);  // every class needs a positive sample
 
     const auto t0 = std::chrono::steady_clock::now();
-    const cv::Mat xc = x.isContinuous() ? x : x.clone();
+    // Standardized inputs (ours, libsvm's advice): the SURF grid's shares are ~0.01, far
+    // below what a default γ and C can separate.
+    std::vector<float> mean(size_t(x.cols), 0.0f), inv_std(size_t(x.cols), 1.0f);
+    cv::Mat xc = x.clone();
+    if (p_.svm.standardize) {
+      for (int j = 0; j < x.cols; ++j) {
+        cv::Scalar m, sd;
+        cv::meanStdDev(x.col(j), m, sd);
+        mean[size_t(j)] = float(m[0]);
+        inv_std[size_t(j)] = sd[0] > 1e-9 ? float(1.0 / sd[0]) : 1.0f;
+      }
+      for (int i = 0; i < xc.rows; ++i) {
+        float* r = xc.ptr<float>(i);
+        for (int j = 0; j < xc.cols; ++j) r[j] = (r[j] - mean[size_t(j)]) * inv_std[size_t(j)];
+      }
+    }
     std::vector<cv::Ptr<cv::ml::SVM>> svms;
     std::vector<float> signs;
     for (int k = 0; k < classes; ++k) {
@@ -80,7 +95,8 @@ class SvmClassifier final : public SignClassifier {
       signs.push_back(pos >= neg ? 1.0f : -1.0f);
       svms.push_back(svm);
     }
-    install(xc.cols, classes, std::move(svms), std::move(signs));
+    install(xc.cols, classes, std::move(svms), std::move(signs), std::move(mean),
+            std::move(inv_std));
     const auto t1 = std::chrono::steady_clock::now();
 
     TrainingReport r;
@@ -90,8 +106,8 @@ class SvmClassifier final : public SignClassifier {
     r.seconds = std::chrono::duration<double>(t1 - t0).count();
     int wrong = 0;
     std::vector<float> s;
-    for (int i = 0; i < xc.rows; ++i) {
-      scores(xc.ptr<float>(i), xc.cols, s);
+    for (int i = 0; i < x.rows; ++i) {
+      scores(x.ptr<float>(i), x.cols, s);
       int best = 0;
       for (int k = 1; k < classes_; ++k)
         if (s[size_t(k)] > s[size_t(best)]) best = k;
@@ -114,7 +130,9 @@ class SvmClassifier final : public SignClassifier {
       }
       return;
     }
-    const cv::Mat row(1, n, CV_32FC1, const_cast<float*>(x));
+    cv::Mat row(1, n, CV_32FC1);
+    float* r = row.ptr<float>();
+    for (int j = 0; j < n; ++j) r[j] = (x[j] - mean_[size_t(j)]) * inv_std_[size_t(j)];
     for (int k = 0; k < classes_; ++k)
       out[size_t(k)] = signs_[size_t(k)] *
                        svms_[size_t(k)]->predict(row, cv::noArray(), cv::ml::StatModel::RAW_OUTPUT);
@@ -126,6 +144,8 @@ class SvmClassifier final : public SignClassifier {
     fs << "inputs" << inputs_;
     fs << "classes" << classes_;
     fs << "signs" << signs_;
+    fs << "scale_mean" << mean_;
+    fs << "scale_inv_std" << inv_std_;
     for (int k = 0; k < classes_; ++k) {
       fs << ("svm_" + std::to_string(k)) << "{";
       svms_[size_t(k)]->write(fs);
@@ -151,6 +171,19 @@ class SvmClassifier final : public SignClassifier {
     if (int(signs.size()) != classes) throw fieldError("signs");
     for (const float s : signs)
       if (s != 1.0f && s != -1.0f) throw fieldError("signs");
+    std::vector<float> mean, inv_std;
+    for (auto [field, v] : {std::pair{"scale_mean", &mean}, std::pair{"scale_inv_std", &inv_std}}) {
+      try {
+        const cv::FileNode n = node[field];
+        if (n.empty() || !n.isSeq()) throw fieldError(field);
+        n >> *v;
+      } catch (const cv::Exception&) {
+        throw fieldError(field);
+      }
+      if (int(v->size()) != inputs) throw fieldError(field);
+      for (const float f : *v)
+        if (!std::isfinite(f)) throw fieldError(field);
+    }
     std::vector<cv::Ptr<cv::ml::SVM>> svms;
     for (int k = 0; k < classes; ++k) {
       const std::string name = "svm_" + std::to_string(k);
@@ -167,7 +200,8 @@ class SvmClassifier final : public SignClassifier {
       svms.push_back(svm);
     }
     // Everything parsed: only now replace the state, so a failed read leaves it untouched.
-    install(inputs, classes, std::move(svms), std::move(signs));
+    install(inputs, classes, std::move(svms), std::move(signs), std::move(mean),
+            std::move(inv_std));
   }
 
  private:
@@ -201,7 +235,7 @@ class SvmClassifier final : public SignClassifier {
   }
 
   void install(int inputs, int classes, std::vector<cv::Ptr<cv::ml::SVM>> svms,
-               std::vector<float> signs) {
+               std::vector<float> signs, std::vector<float> mean, std::vector<float> inv_std) {
     std::vector<float> w;
     std::vector<double> b;
     if (p_.kind == ClassifierKind::kSvmLinear) {
@@ -221,10 +255,15 @@ class SvmClassifier final : public SignClassifier {
           const double a = alpha.at<double>(i);
           for (int j = 0; j < inputs; ++j) wk[size_t(j)] += a * double(s[j]);
         }
+        // Standardization folded in: w·((x − m) s) + b = (w s)·x + b − (w s)·m.
         const double sign = signs[size_t(k)];
-        for (int j = 0; j < inputs; ++j)
-          w[size_t(k) * size_t(inputs) + size_t(j)] = float(sign * wk[size_t(j)]);
-        b[size_t(k)] = -sign * rho;
+        double shift = 0.0;
+        for (int j = 0; j < inputs; ++j) {
+          const double wj = sign * wk[size_t(j)] * double(inv_std[size_t(j)]);
+          w[size_t(k) * size_t(inputs) + size_t(j)] = float(wj);
+          shift += wj * double(mean[size_t(j)]);
+        }
+        b[size_t(k)] = -sign * rho - shift;
       }
     }
     inputs_ = inputs;
@@ -233,6 +272,8 @@ class SvmClassifier final : public SignClassifier {
     signs_ = std::move(signs);
     w_ = std::move(w);
     b_ = std::move(b);
+    mean_ = std::move(mean);
+    inv_std_ = std::move(inv_std);
   }
 
   ClassifierParams p_;
@@ -242,6 +283,7 @@ class SvmClassifier final : public SignClassifier {
   std::vector<float> signs_;                ///< ±1 per class: raw output times this is the margin
   std::vector<float> w_;                    ///< linear only: classes x inputs, oriented
   std::vector<double> b_;                   ///< linear only: per class, oriented
+  std::vector<float> mean_, inv_std_;       ///< input standardization (identity when off)
 };
 
 }  // namespace

@@ -15,3 +15,5 @@ ades_add_test(test_sign_training SOURCES test_sign_training.cpp LIBS ades::harne
 ades_add_test(test_classify_run SOURCES test_classify_run.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(test_classify_run PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
 add_dependencies(test_classify_run ades)
+
+ades_add_test(test_default_model SOURCES test_default_model.cpp LIBS ades::harness LABELS slow)

@@ -103,7 +103,8 @@ pipeline::SignClassificationModel trainModel(
 struct TrainOptions {
   SignDatasetOptions data;
   std::string dataset_dir;  ///< when set and present: read instead of rendering
-  std::vector<std::string> models = {"grid+delta_rule"};  ///< specs to train
+  /// Specs to train; the default is the model committed as models/default.model.
+  std::vector<std::string> models = {"grid+backprop"};
   std::optional<int> epochs;          ///< overrides NnParams::epochs for every network
   std::string out_dir = "out/train";  ///< <spec>.model, report.json, confusion_*.{csv,png}
   bool progress = true;

@@ -44,6 +44,9 @@ struct SvmParams {
   int degree = 3;      ///< polynomial degree (Table 5.3 text: "three degrees polynomial kernel")
   double gamma = 0.0;  ///< poly / RBF γ; 0: 1 / feature length (ours, libsvm's default)
   double coef0 = 1.0;  ///< polynomial coef0 (ours)
+  /// Standardize every input to zero mean, unit variance over the training set (ours; the
+  /// SURF grid's shares are ~0.01, where a default γ and C separate nothing).
+  bool standardize = true;
 };
 
 struct ClassifierParams {
