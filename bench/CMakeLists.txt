@@ -9,4 +9,4 @@ add_executable(ades_bench
 )
 target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
   benchmark::benchmark benchmark::benchmark_main)
-target_compile_definitions(ades_bench PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}")
+target_compile_definitions(ades_bench PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}" ADES_MODEL_DIR="${ADES_MODEL_DIR}")

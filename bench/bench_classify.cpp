@@ -3,11 +3,13 @@
 // (issue 5): grid + NN <= 0.05 ms, U-SURF + NN <= 1 ms per sign.
 #include <benchmark/benchmark.h>
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ades/harness/sign_training.hpp"
 #include "ades/pipeline/sign_classifier.hpp"
 #include "ades/pipeline/sign_features.hpp"
 
@@ -120,6 +122,19 @@ void BM_SignClassifySurfDeltaRule(benchmark::State& state) {
   runClassify(state, SignFeatureKind::kSurf);
 }
 
+/// The shipped path: models/default.model (grid + backprop) classifying one crop, features
+/// included.
+void BM_SignClassifyDefaultModel(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto model = ades::harness::loadSignModel(std::string(ADES_MODEL_DIR) + "/default.model");
+  const auto& c = crops();
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto r = model.classify(c[i++ % c.size()], ades::pipeline::SignShape::kCircle);
+    benchmark::DoNotOptimize(r.score);
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_SignFeaturesGrid)->Unit(benchmark::kMicrosecond);
@@ -128,3 +143,4 @@ BENCHMARK(BM_SignFeaturesSurf)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SignFeaturesHog)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SignClassifyGridDeltaRule)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SignClassifySurfDeltaRule)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SignClassifyDefaultModel)->Unit(benchmark::kMicrosecond);

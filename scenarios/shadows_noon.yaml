@@ -41,3 +41,8 @@ expect:
   signs.circle.tpr: {min: 0.95}
   signs.triangle.tpr: {min: 0.9}
   signs.fp_per_frame: {max: 0.05}
+  # Classification by models/default.model (grid+backprop; ades run loads it by default), on
+  # the GA's properly detected signs: measured 0.000 / 0.106 / 0.061.
+  classification.circle.error_rate: {max: 0.03}
+  classification.triangle.error_rate: {max: 0.13}
+  classification.overall.error_rate: {max: 0.08}

@@ -45,3 +45,8 @@ expect:
   signs.circle.tpr: {min: 0.95}
   signs.triangle.tpr: {min: 0.9}
   signs.fp_per_frame: {max: 0.05}
+  # Classification by models/default.model (grid+backprop; ades run loads it by default), on
+  # the GA's properly detected signs: measured 0.120 / 0.026 / 0.079.
+  classification.circle.error_rate: {max: 0.15}
+  classification.triangle.error_rate: {max: 0.05}
+  classification.overall.error_rate: {max: 0.10}

@@ -361,7 +361,7 @@ void runChapter5Tables(const Chapter5TableOptions& opt, std::ostream& os) {
 
   long train = 0, held = 0;
   std::map<SignShape, std::set<int>> classes;
-  std::map<SignShape, long> blank_held;  // no black pixel: no features, unknown to every model
+  std::map<SignShape, long> blank_held;  // no black pixel: no features (a blank class or unknown)
   for (const auto& s : d.samples) {
     ++(s.held_out ? held : train);
     classes[s.shape].insert(s.class_id);
@@ -444,8 +444,8 @@ void runChapter5Tables(const Chapter5TableOptions& opt, std::ostream& os) {
     os << tables[i].md() << "\n";
   }
   writeFileAtomically(dir / "tables_5.json", j.dump(2) + "\n");
-  os << "Held-out crops without a black pixel (extraction kept no pictogram; no features, "
-        "unknown to every model): circle "
+  os << "Held-out crops without a black pixel (no features: a model's blank class when it "
+        "learnt one, else unknown): circle "
      << blank_held[SignShape::kCircle] << ", triangle " << blank_held[SignShape::kTriangle]
      << ".\n";
   os << "wrote table_5_{1..5}.{md,csv} and tables_5.json to " << opt.out_dir << " ("

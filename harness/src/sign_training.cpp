@@ -804,7 +804,8 @@ void runTrain(const TrainOptions& opt, std::ostream& os) {
      << ds["train"].get<long>() << ", held-out " << ds["held_out"].get<long>() << "), "
      << ds["classes"].size() << " classes; detection + extraction " << fixed(d.detect_ms_median, 2)
      << " ms per frame (median)\n";
-  os << "held-out crops without a black pixel (no features: unknown to every model): circle "
+  os << "held-out crops without a black pixel (no features: the blank class if a model learnt "
+        "one, else unknown): circle "
      << ds["blank_crops"]["held_out"]["circle"].get<long>() << ", triangle "
      << ds["blank_crops"]["held_out"]["triangle"].get<long>() << "\n\n";
   os << std::left << std::setw(26) << "model" << std::setw(10) << "shape" << std::right

@@ -102,7 +102,7 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
 
 TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
-  ASSERT_EQ(sc.expectations.size(), 6u);
+  ASSERT_EQ(sc.expectations.size(), 9u);
   EXPECT_EQ(sc.expectations[2].metric, "signs_gt.views_counted");
   // The issue-4 sign targets: TPR floors per shape and a false-positive ceiling.
   EXPECT_EQ(sc.expectations[3].metric, "signs.circle.tpr");
@@ -112,6 +112,9 @@ TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   EXPECT_EQ(sc.expectations[5].metric, "signs.fp_per_frame");
   EXPECT_DOUBLE_EQ(sc.expectations[5].max, 0.05);
   EXPECT_TRUE(std::isinf(sc.expectations[5].min));
+  // Issue 5: classification error ceilings for the default model.
+  EXPECT_EQ(sc.expectations[8].metric, "classification.overall.error_rate");
+  EXPECT_DOUBLE_EQ(sc.expectations[8].max, 0.10);
   EXPECT_EQ(sc.expectations[0].metric, "lanes.mht.recall");
   EXPECT_DOUBLE_EQ(sc.expectations[0].min, 0.95);
   EXPECT_TRUE(std::isinf(sc.expectations[0].max));
