@@ -19,6 +19,7 @@
 #include "ades/pipeline/sign_peers.hpp"
 #include "ades/sim/environment.hpp"
 #include "atomic_write.hpp"
+#include "report_format.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,24 +48,6 @@ void SignVariantResult::add(const SignVariantResult& o) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-nlohmann::json num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
 
 nlohmann::json resultJson(const SignVariantResult& r) {
   auto shape = [](const ground_truth::SignShapeTotals& t, const ground_truth::SignTrackTotals& tr) {

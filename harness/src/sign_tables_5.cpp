@@ -15,6 +15,7 @@
 #include "ades/harness/sign_training.hpp"
 #include "ades/sim/sign_catalog.hpp"
 #include "atomic_write.hpp"
+#include "report_format.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,13 +26,6 @@ namespace {
 using pipeline::ClassifierKind;
 using pipeline::SignFeatureKind;
 using pipeline::SignShape;
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 // Training errors span 1e-6 to 1: small ones in scientific notation, as the thesis prints them.
 std::string small(double v) {
@@ -46,10 +40,6 @@ std::string small(double v) {
 
 std::string pct(double v) {
   return std::isfinite(v) ? fixed(100 * v, 1) + " %" : "n/a";
-}
-
-nlohmann::json num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
 ModelSpec makeSpec(SignFeatureKind f, ClassifierKind c, double alpha = 1.0) {
@@ -182,21 +172,37 @@ struct NnColumn {
   double thesis_error;  ///< NaN: not a thesis column
 };
 
-Table nnTrainingTable(Trainer& tr, const std::string& title, SignShape shape,
-                      const std::vector<NnColumn>& cols) {
-  Table t;
-  t.title = title;
-  t.header = {""};
-  for (size_t i = 0; i < cols.size(); ++i)
-    t.header.push_back(std::isfinite(cols[i].thesis_error) ? std::to_string(i + 1)
-                                                           : "ours: " + cols[i].spec.name());
-  std::vector<const Trained*> res;
-  for (const auto& c : cols) res.push_back(&tr.get(c.spec, shape));
-  auto row = [&](const std::string& label, auto cell) {
+// A table with one column per spec: numbered for the thesis' columns, "ours: <spec>" for ours.
+// Trains (or reuses) every column's model; row() adds a labelled row of per-column cells.
+template <class Column>
+struct SpecTable {
+  SpecTable(Trainer& tr, const std::string& title, SignShape shape,
+            const std::vector<Column>& columns)
+      : cols(columns) {
+    t.title = title;
+    t.header = {""};
+    for (size_t i = 0; i < cols.size(); ++i)
+      t.header.push_back(std::isfinite(cols[i].thesis_error) ? std::to_string(i + 1)
+                                                             : "ours: " + cols[i].spec.name());
+    for (const auto& c : cols) res.push_back(&tr.get(c.spec, shape));
+  }
+  template <class Cell>
+  void row(const std::string& label, Cell cell) {
     std::vector<std::string> r{label};
     for (size_t i = 0; i < cols.size(); ++i) r.push_back(cell(i));
     t.rows.push_back(r);
-  };
+  }
+  const std::vector<Column>& cols;
+  Table t;
+  std::vector<const Trained*> res;
+};
+
+Table nnTrainingTable(Trainer& tr, const std::string& title, SignShape shape,
+                      const std::vector<NnColumn>& cols) {
+  SpecTable<NnColumn> st(tr, title, shape, cols);
+  Table& t = st.t;
+  const std::vector<const Trained*>& res = st.res;
+  auto row = [&](const std::string& label, auto cell) { st.row(label, cell); };
   row("Feature Extraction", [&](size_t i) { return featureTitle(cols[i].spec.features.kind); });
   row("Learning Scheme", [&](size_t i) { return classifierTitle(cols[i].spec.classifier.kind); });
   row("Sigmoid Alpha",
@@ -246,19 +252,10 @@ struct ClsColumn {
 
 Table classificationTable(Trainer& tr, const std::string& title, SignShape shape,
                           const std::vector<ClsColumn>& cols) {
-  Table t;
-  t.title = title;
-  t.header = {""};
-  for (size_t i = 0; i < cols.size(); ++i)
-    t.header.push_back(std::isfinite(cols[i].thesis_error) ? std::to_string(i + 1)
-                                                           : "ours: " + cols[i].spec.name());
-  std::vector<const Trained*> res;
-  for (const auto& c : cols) res.push_back(&tr.get(c.spec, shape));
-  auto row = [&](const std::string& label, auto cell) {
-    std::vector<std::string> r{label};
-    for (size_t i = 0; i < cols.size(); ++i) r.push_back(cell(i));
-    t.rows.push_back(r);
-  };
+  SpecTable<ClsColumn> st(tr, title, shape, cols);
+  Table& t = st.t;
+  const std::vector<const Trained*>& res = st.res;
+  auto row = [&](const std::string& label, auto cell) { st.row(label, cell); };
   row("Classification Method", [&](size_t i) { return std::string(cols[i].method); });
   row("Feature Extraction", [&](size_t i) { return featureTitle(cols[i].spec.features.kind); });
   row("Milliseconds per sign (median)", [&](size_t i) { return fixed(res[i]->ms_per_sign, 3); });

@@ -26,6 +26,7 @@
 #include "ades/pipeline/sign_detection.hpp"
 #include "ades/sim/sign_catalog.hpp"
 #include "atomic_write.hpp"
+#include "report_format.hpp"
 
 namespace fs = std::filesystem;
 
@@ -45,24 +46,6 @@ constexpr std::array<double, 3> kFaceSizes_m = {0.6, 0.7, 0.9};  ///< Turkish st
 constexpr std::array<double, 3> kTraffic = {0.0, 8.0, 16.0};     ///< vehicles/km: occlusion
 const char* const kSamplesHeader =
     "index,class_id,shape,scene,frame,distance_m,visible_fraction,split,lighting";
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-nlohmann::json num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
