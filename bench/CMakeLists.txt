@@ -6,6 +6,7 @@ add_executable(ades_bench
   bench_signs.cpp
   bench_usurf.cpp
   bench_classify.cpp
+  bench_lane_tracking.cpp
 )
 target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
   benchmark::benchmark benchmark::benchmark_main)

@@ -13,6 +13,8 @@ add_library(ades_pipeline
   src/sign_nn.cpp
   src/sign_svm.cpp
   src/sign_model.cpp
+  src/lane_tracking.cpp
+  src/lane_peers.cpp
 )
 add_library(ades::pipeline ALIAS ades_pipeline)
 target_include_directories(ades_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
