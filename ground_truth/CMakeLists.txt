@@ -8,4 +8,5 @@ add_library(ades_ground_truth
 )
 add_library(ades::ground_truth ALIAS ades_ground_truth)
 target_include_directories(ades_ground_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ades_ground_truth PUBLIC ades::options ades::sim ades::pipeline)
+target_link_libraries(ades_ground_truth PUBLIC ades::options ades::sim ades::pipeline
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <numeric>
 
 #include <opencv2/core/hal/intrin.hpp>
 
@@ -20,6 +22,115 @@ PolarLine toGlobal(const HoughPeak& peak, double u0, double v0, const PolarFrame
 void checkFrame(const cv::Mat& bgr, int roi_rows) {
   CV_Assert(!bgr.empty() && bgr.type() == CV_8UC3);
   CV_Assert(roi_rows > 0 && bgr.rows >= roi_rows);
+}
+
+/// Grouping of groupLines(); lane_of (if given) receives, per input line, the index of the
+/// output line its cluster became, or -1 when the cluster was dropped.
+std::vector<PolarLine> groupLinesImpl(std::vector<PolarLine> lines, double tol_theta_deg,
+                                      double tol_r_px, double min_intensity, int max_lines,
+                                      std::vector<int>* lane_of);
+
+/// A partition of the ROI in frame pixel rows and columns, inclusive.
+struct Cell {
+  int u0, u1, v0, v1;
+};
+
+/// One candidate's piece of the lane: the line clipped to its cell, near (bottom) end first.
+struct Piece {
+  cv::Point2d near, far;
+  double votes;
+};
+
+/// Clips a line to a cell's pixel area (edges half a pixel outside the pixel centres, so
+/// neighbouring cells meet). False when the line misses the cell or is horizontal.
+bool clipToCell(const PolarLine& l, const PolarFrame& f, const Cell& c, Piece& out) {
+  const double v_lo = c.v0 - 0.5, v_hi = c.v1 + 0.5;
+  const double ub = columnAtRow(l, f, v_hi), ut = columnAtRow(l, f, v_lo);
+  if (!std::isfinite(ub) || !std::isfinite(ut)) return false;
+  const double u_lo = c.u0 - 0.5, u_hi = c.u1 + 0.5, du = ut - ub;
+  double t0 = 0, t1 = 1;  // 0 at the bottom edge, 1 at the top edge
+  if (std::abs(du) < 1e-12) {
+    if (ub < u_lo || ub > u_hi) return false;
+  } else {
+    double a = (u_lo - ub) / du, b = (u_hi - ub) / du;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 >= t1) return false;
+  }
+  out.near = {ub + t0 * du, v_hi - t0 * (v_hi - v_lo)};
+  out.far = {ub + t1 * du, v_hi - t1 * (v_hi - v_lo)};
+  out.votes = l.intensity;
+  return true;
+}
+
+/// Column of a piece at row v (pieces are never horizontal).
+double pieceColumn(const Piece& p, double v) {
+  const double dv = p.far.y - p.near.y;
+  if (std::abs(dv) < 1e-12) return 0.5 * (p.near.x + p.far.x);
+  return p.near.x + (v - p.near.y) / dv * (p.far.x - p.near.x);
+}
+
+/// Pieces joined bottom to top: vertices at the pieces' end rows (merged within 0.5 px), each at
+/// the vote-weighted mean column of the pieces covering that row.
+std::vector<cv::Point2d> joinPieces(const std::vector<Piece>& pieces) {
+  std::vector<double> rows;
+  for (const Piece& p : pieces) {
+    rows.push_back(p.near.y);
+    rows.push_back(p.far.y);
+  }
+  std::sort(rows.begin(), rows.end(), std::greater<double>());
+  std::vector<double> knots;
+  for (size_t i = 0; i < rows.size();) {
+    size_t j = i;
+    double sum = 0;
+    for (; j < rows.size() && rows[i] - rows[j] < 0.5; ++j) sum += rows[j];
+    knots.push_back(sum / (j - i));
+    i = j;
+  }
+  std::vector<cv::Point2d> out;
+  for (double v : knots) {
+    double sw = 0, su = 0;
+    for (const Piece& p : pieces) {
+      if (v > p.near.y + 0.5 || v < p.far.y - 0.5) continue;
+      sw += p.votes;
+      su += p.votes * pieceColumn(p, v);
+    }
+    if (sw > 0) out.push_back({su / sw, v});
+  }
+  return out;
+}
+
+/// Least-squares x = c0 + c1 t + c2 t^2 (t = row, centred and scaled for conditioning) through
+/// every pixel row of the pieces, evaluated at the polyline's vertex rows. Unchanged when the
+/// pieces span fewer than three rows.
+void fitQuadratic(const std::vector<Piece>& pieces, std::vector<cv::Point2d>& poly) {
+  if (poly.size() < 2) return;
+  const double v_mid = 0.5 * (poly.front().y + poly.back().y);
+  const double scale = std::max(1.0, 0.5 * std::abs(poly.front().y - poly.back().y));
+  std::vector<double> a, b;
+  for (const Piece& p : pieces) {
+    for (double v = std::ceil(p.far.y); v <= p.near.y; v += 1.0) {
+      const double t = (v - v_mid) / scale;
+      a.insert(a.end(), {1.0, t, t * t});
+      b.push_back(pieceColumn(p, v));
+    }
+  }
+  if (b.size() < 3) return;
+  const cv::Mat A(static_cast<int>(b.size()), 3, CV_64F, a.data());
+  const cv::Mat B(static_cast<int>(b.size()), 1, CV_64F, b.data());
+  cv::Mat c;
+  if (!cv::solve(A, B, c, cv::DECOMP_SVD)) return;
+  for (cv::Point2d& q : poly) {
+    const double t = (q.y - v_mid) / scale;
+    q.x = c.at<double>(0) + t * (c.at<double>(1) + t * c.at<double>(2));
+  }
+}
+
+void fillLinePolylines(LaneResult& res, int cols, int rows, int roi_rows) {
+  res.polylines.clear();
+  for (const PolarLine& l : res.lanes)
+    res.polylines.push_back(linePolyline(l, cols, rows, roi_rows));
 }
 
 class MhtDetector final : public LaneDetector {
@@ -44,6 +155,7 @@ class MhtDetector final : public LaneDetector {
     const PolarFrame global = thesisReference(bgr.cols, bgr.rows);
 
     LaneResult res;
+    cells_.clear();
     int band_top = 0;
     for (int b = 0; b < 3; ++b) {
       const int h = p_.partition_heights[b];
@@ -59,20 +171,42 @@ class MhtDetector final : public LaneDetector {
         if (p_.refine_band_px > 0)
           peak = hough_.refine(peak, p_.refine_band_px, p_.refine_iterations);
         res.candidates.push_back(toGlobal(peak, x0, v_roi + band_top, global));
+        cells_.push_back({x0, x0 + w - 1, v_roi + band_top, v_roi + band_top + h - 1});
       }
       band_top += h;
     }
-    res.lanes = groupLines(res.candidates, p_.group_theta_deg, p_.group_r_px,
-                           p_.min_cluster_intensity, p_.max_lanes);
+    res.lanes = groupLinesImpl(res.candidates, p_.group_theta_deg, p_.group_r_px,
+                               p_.min_cluster_intensity, p_.max_lanes, &lane_of_);
+    buildPolylines(res, global);
     return res;
   }
 
   std::string name() const override { return "mht"; }
 
  private:
+  /// Each lane's member candidates, clipped to the cells they came from, joined near to far.
+  void buildPolylines(LaneResult& res, const PolarFrame& global) {
+    res.polylines.assign(res.lanes.size(), {});
+    for (size_t lane = 0; lane < res.lanes.size(); ++lane) {
+      pieces_.clear();
+      Piece piece;
+      for (size_t i = 0; i < res.candidates.size(); ++i) {
+        if (lane_of_[i] == static_cast<int>(lane) &&
+            clipToCell(res.candidates[i], global, cells_[i], piece))
+          pieces_.push_back(piece);
+      }
+      std::vector<cv::Point2d>& poly = res.polylines[lane];
+      poly = joinPieces(pieces_);
+      if (p_.fit_polynomial) fitQuadratic(pieces_, poly);
+    }
+  }
+
   MhtParams p_;
   cv::Mat binary_;
   HoughAccumulator hough_;
+  std::vector<Cell> cells_;  // per candidate, the partition it came from
+  std::vector<int> lane_of_;
+  std::vector<Piece> pieces_;
 };
 
 class ClassicalDetector final : public LaneDetector {
@@ -97,6 +231,7 @@ class ClassicalDetector final : public LaneDetector {
       for (const HoughPeak& pk : peaks_) res.candidates.push_back(toGlobal(pk, 0, v_roi, global));
     }
     res.lanes = groupLines(res.candidates, p_.merge_theta_deg, p_.merge_r_px, 0.0, p_.max_lanes);
+    fillLinePolylines(res, bgr.cols, bgr.rows, p_.roi_rows);
     return res;
   }
 
@@ -113,17 +248,31 @@ class ClassicalDetector final : public LaneDetector {
 
 std::vector<PolarLine> groupLines(std::vector<PolarLine> lines, double tol_theta_deg,
                                   double tol_r_px, double min_intensity, int max_lines) {
+  return groupLinesImpl(std::move(lines), tol_theta_deg, tol_r_px, min_intensity, max_lines,
+                        nullptr);
+}
+
+namespace {
+
+std::vector<PolarLine> groupLinesImpl(std::vector<PolarLine> lines, double tol_theta_deg,
+                                      double tol_r_px, double min_intensity, int max_lines,
+                                      std::vector<int>* lane_of) {
   CV_Assert(tol_theta_deg >= 0 && tol_r_px >= 0 && max_lines >= 0);
   for (PolarLine& l : lines) l = normalizeLine(l);
-  std::stable_sort(lines.begin(), lines.end(), [](const PolarLine& a, const PolarLine& b) {
-    return a.intensity > b.intensity;
-  });
+  // Sorting indices (stably, same comparator) visits the lines in the same order as sorting
+  // the lines themselves, and remembers where each came from.
+  std::vector<int> order(lines.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return lines[a].intensity > lines[b].intensity; });
   struct Cluster {
     PolarLine rep;
     double sum_w = 0, sum_r = 0, sum_t = 0;
   };
   std::vector<Cluster> clusters;
-  for (const PolarLine& l : lines) {
+  std::vector<int> cluster_of(lines.size(), -1);
+  for (int idx : order) {
+    const PolarLine& l = lines[idx];
     Cluster* home = nullptr;
     for (Cluster& c : clusters) {
       const PolarDelta d = polarDelta(l, c.rep);
@@ -136,6 +285,7 @@ std::vector<PolarLine> groupLines(std::vector<PolarLine> lines, double tol_theta
       clusters.push_back({l});
       home = &clusters.back();
     }
+    cluster_of[idx] = static_cast<int>(home - clusters.data());
     // Same line written near the representative's theta, so the mean does not straddle 0/180.
     double r = l.r, t = l.theta_deg;
     if (t - home->rep.theta_deg > 90.0) {
@@ -149,21 +299,74 @@ std::vector<PolarLine> groupLines(std::vector<PolarLine> lines, double tol_theta
     home->sum_r += l.intensity * r;
     home->sum_t += l.intensity * t;
   }
-  std::vector<PolarLine> out;
-  for (const Cluster& c : clusters) {
+  std::vector<std::pair<PolarLine, int>> kept;  // with the cluster index
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    const Cluster& c = clusters[k];
     if (c.sum_w < min_intensity || c.sum_w <= 0) continue;
-    out.push_back(normalizeLine({c.sum_r / c.sum_w, c.sum_t / c.sum_w, c.sum_w}));
+    kept.push_back(
+        {normalizeLine({c.sum_r / c.sum_w, c.sum_t / c.sum_w, c.sum_w}), static_cast<int>(k)});
   }
-  std::stable_sort(out.begin(), out.end(), [](const PolarLine& a, const PolarLine& b) {
-    return a.intensity > b.intensity;
+  std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {
+    return a.first.intensity > b.first.intensity;
   });
-  if (static_cast<int>(out.size()) > max_lines) out.resize(max_lines);
+  if (static_cast<int>(kept.size()) > max_lines) kept.resize(max_lines);
+  std::vector<PolarLine> out;
+  std::vector<int> lane_of_cluster(clusters.size(), -1);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    out.push_back(kept[i].first);
+    lane_of_cluster[kept[i].second] = static_cast<int>(i);
+  }
+  if (lane_of) {
+    lane_of->resize(lines.size());
+    for (size_t i = 0; i < lines.size(); ++i) (*lane_of)[i] = lane_of_cluster[cluster_of[i]];
+  }
   return out;
 }
 
-void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& p) {
+}  // namespace
+
+std::vector<cv::Point2d> linePolyline(const PolarLine& lane, int cols, int rows, int roi_rows) {
+  CV_Assert(cols > 0 && rows > 0 && roi_rows > 0 && roi_rows <= rows);
+  cv::Point2d p0, p1;
+  if (!clipToRows(lane, thesisReference(cols, rows), rows - roi_rows - 0.5, rows - 0.5, cols, p0,
+                  p1))
+    return {};
+  if (p0.y < p1.y) std::swap(p0, p1);  // near end first
+  return {p0, p1};
+}
+
+RemapParams effectiveRemap(const cv::Mat& bgr, const RemapParams& p) {
+  RemapParams out = p;
+  out.adaptive = false;
+  if (!p.adaptive) return out;
   CV_Assert(!bgr.empty() && bgr.type() == CV_8UC3);
-  CV_Assert(0 <= p.low_max && p.low_max <= p.mid_max && p.mid_max <= 255);
+  CV_Assert(p.adaptive_percentile > 0 && p.adaptive_percentile <= 1 && p.adaptive_ref_level > 0);
+  CV_Assert(0 < p.adaptive_min_scale && p.adaptive_min_scale <= p.adaptive_max_scale);
+  CV_Assert(p.adaptive_dead_band >= 0);
+  // Histogram of min(R, G): a pixel passes Table 3.2 exactly when this exceeds low_max.
+  int hist[256] = {};
+  for (int y = 0; y < bgr.rows; ++y) {
+    const uchar* src = bgr.ptr<uchar>(y);
+    for (int x = 0; x < bgr.cols; ++x) ++hist[std::min(src[3 * x + 1], src[3 * x + 2])];
+  }
+  const double need = p.adaptive_percentile * static_cast<double>(bgr.total());
+  int level = 0;
+  for (double cum = 0; level < 255; ++level) {
+    cum += hist[level];
+    if (cum >= need) break;
+  }
+  double s = level / p.adaptive_ref_level;
+  if (std::abs(s - 1.0) <= p.adaptive_dead_band) return out;
+  s = std::clamp(s, p.adaptive_min_scale, p.adaptive_max_scale);
+  out.low_max = std::min(255, static_cast<int>(std::lround(s * p.low_max)));
+  out.mid_max = std::min(255, static_cast<int>(std::lround(s * p.mid_max)));
+  return out;
+}
+
+void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& params) {
+  CV_Assert(!bgr.empty() && bgr.type() == CV_8UC3);
+  CV_Assert(0 <= params.low_max && params.low_max <= params.mid_max && params.mid_max <= 255);
+  const RemapParams p = effectiveRemap(bgr, params);
   binary.create(bgr.size(), CV_8UC1);
   // Table 3.2: R' = R > low_max, G' = G > low_max, B' = B > mid_max. White (1,1,1) and yellow
   // (1,1,0) are exactly R' && G', so blue never decides and is not read.

@@ -1,7 +1,8 @@
 #pragma once
 /// Lane-marking detection of thesis Chapter 3: the colour remap of Table 3.2, the
 /// multiresolution Hough transform (MHT, Section 3.1.2) and the classical whole-ROI Hough
-/// baseline (Section 3.2.2). Pixels in, lines out.
+/// baseline (Section 3.2.2). Pixels in, lines out (plus, ours: an adaptive remap and per-lane
+/// polylines from the MHT partitions, both of Section 6's future work).
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,10 +20,33 @@ namespace ades::pipeline {
 struct RemapParams {
   int low_max = 175;  ///< channel value, top of the 0 band, Table 3.2
   int mid_max = 195;  ///< channel value, top of the (1,1,0) band, Table 3.2
+
+  /// Adaptive remap (ours; Section 6 names fixed thresholds as the limitation under other
+  /// light). When on, both thresholds are scaled by s = L / adaptive_ref_level, where L is the
+  /// adaptive_percentile of min(R, G) (the two channels the rule reads) over the image given to
+  /// remapColors (the lane ROI): low_max' = round(s * low_max), mid_max' = round(s * mid_max).
+  /// The road surface dominates the ROI, so L follows the light on the asphalt the way Eq. 4.3's
+  /// L_mean does for signs; scaling the whole frame by k scales L and both thresholds by k.
+  bool adaptive = false;
+  /// fraction in (0, 1]. The median: on the day preset's ROI (docs/presets.png) the 80-95th
+  /// percentiles already fall on the sidewalk and the markings, the median stays on asphalt.
+  double adaptive_percentile = 0.5;
+  /// channel value of that percentile on a normal day frame: 90 on the day preset's ROI
+  /// (docs/presets.png; sunny 94, overcast 79, dusk 54, rain 73) and on the drawn test road,
+  /// so a day frame gets Table 3.2's 175 / 195 (calibration ours).
+  double adaptive_ref_level = 90.0;
+  /// |s - 1| at or below this keeps Table 3.2 exactly (day-like frames are not perturbed; ours)
+  double adaptive_dead_band = 0.15;
+  double adaptive_min_scale = 0.3;   ///< floor of s: a black frame must not mark its noise (ours)
+  double adaptive_max_scale = 1.25;  ///< ceiling of s: 175 * 1.25 = 219 < 255 (fog; ours)
 };
 
 /// Binary marking mask (CV_8UC1, 0 or 255) of a BGR image (CV_8UC3), same size.
 void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& p = {});
+
+/// The thresholds remapColors() applies to this image: p itself when !p.adaptive, else the
+/// adapted low_max / mid_max (returned with adaptive = false).
+RemapParams effectiveRemap(const cv::Mat& bgr, const RemapParams& p);
 
 /// Multiresolution Hough transform (Section 3.1.2, partitions of Section 3.2.1).
 struct MhtParams {
@@ -42,6 +66,10 @@ struct MhtParams {
   /// of a thick stripe is its long diagonal, several degrees off in a 32-42 row partition.
   double refine_band_px = 6.0;
   int refine_iterations = 2;  ///< refits per candidate, each around the previous fit (ours)
+  /// Replace each lane's polyline by a least-squares quadratic x(row) through points sampled
+  /// every row along its segments, evaluated at the polyline's vertex rows (ours; Section 6's
+  /// "combination of line segments detected at each image partition", smoothed).
+  bool fit_polynomial = false;
 };
 
 /// Classical Hough over the whole ROI (Section 3.2.2).
@@ -64,7 +92,18 @@ struct LaneResult {
   /// The candidates before grouping, in the same reference: one per partition that had one
   /// (MHT), or the top Hough lines (classical).
   std::vector<PolarLine> candidates;
+  /// One polyline per lane, in `lanes` order, image px (u right, v down), near (bottom) to far.
+  /// MHT: the lane's member candidates, each clipped to its partition cell (rows and columns),
+  /// joined bottom to top (where several cover a row, their vote-weighted mean column), so a
+  /// curved boundary is followed partition by partition (Section 6); optionally a quadratic
+  /// fit. Other detectors: the straight lane clipped to the ROI (two points). Empty for a lane
+  /// that does not cross the ROI.
+  std::vector<std::vector<cv::Point2d>> polylines;
 };
+
+/// The straight lane's polyline: the line clipped to the ROI rows [rows - roi_rows - 0.5,
+/// rows - 0.5] and to the frame's columns, near end first; empty when it misses the ROI.
+std::vector<cv::Point2d> linePolyline(const PolarLine& lane, int cols, int rows, int roi_rows);
 
 /// Grouping of Section 3.1.2 (also the classical merge): lines sorted by intensity, each joins
 /// the first cluster whose representative (its most intense line) is within tol_theta_deg and
