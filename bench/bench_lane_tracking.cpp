@@ -1,1 +1,77 @@
-// placeholder: being written for issue 6
+// Lane tracking on rendered straight_day frames: MHT detection + HMM tracker per frame, and the
+// tracker update alone on the detections of those frames. Single-threaded.
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+
+#include "ades/pipeline/lane_detection.hpp"
+#include "ades/pipeline/lane_tracking.hpp"
+#include "bench_scene.hpp"
+
+namespace {
+
+using ades::pipeline::LaneTracker;
+using ades::pipeline::PolarLine;
+
+/// The MHT detections of the plain scene's frames, computed once.
+const std::vector<std::vector<PolarLine>>& plainDetections() {
+  static const std::vector<std::vector<PolarLine>> dets = [] {
+    cv::setNumThreads(1);
+    auto det = ades::pipeline::makeMhtDetector();
+    std::vector<std::vector<PolarLine>> d;
+    for (const auto& f : ades::bench::plainScene().frames) d.push_back(det->detect(f).lanes);
+    return d;
+  }();
+  return dets;
+}
+
+void BM_LanesMhtHmm(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto& frames = ades::bench::plainScene().frames;
+  auto det = ades::pipeline::makeMhtDetector();
+  auto tracker = ades::pipeline::makeHmmTracker();
+  size_t i = 0, tracks = 0;
+  for (auto _ : state) {
+    auto r = det->detect(frames[i++ % frames.size()]);
+    auto t = tracker->update(r.lanes);
+    tracks += t.size();
+    benchmark::DoNotOptimize(t);
+  }
+  state.counters["tracks_per_frame"] = double(tracks) / double(state.iterations());
+}
+
+void runTracker(benchmark::State& state, LaneTracker& tracker) {
+  const auto& dets = plainDetections();
+  size_t i = 0, tracks = 0;
+  for (auto _ : state) {
+    auto t = tracker.update(dets[i++ % dets.size()]);
+    tracks += t.size();
+    benchmark::DoNotOptimize(t);
+  }
+  state.counters["tracks_per_frame"] = double(tracks) / double(state.iterations());
+}
+
+void BM_LaneTrackerHmmUpdate(benchmark::State& state) {
+  auto t = ades::pipeline::makeHmmTracker();
+  runTracker(state, *t);
+}
+void BM_LaneTrackerKalmanUpdate(benchmark::State& state) {
+  auto t = ades::pipeline::makeKalmanTracker();
+  runTracker(state, *t);
+}
+
+}  // namespace
+
+BENCHMARK(BM_LanesMhtHmm)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_LaneTrackerHmmUpdate)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_LaneTrackerKalmanUpdate)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
