@@ -23,6 +23,8 @@
 #include "ades/harness/scenario_world.hpp"
 #include "ades/harness/sign_training.hpp"
 #include "ades/pipeline/lane_detection.hpp"
+#include "ades/pipeline/lane_peers.hpp"
+#include "ades/pipeline/lane_tracking.hpp"
 #include "ades/sim/sign_catalog.hpp"
 #include "atomic_write.hpp"
 
@@ -157,6 +159,31 @@ void drawDetections(cv::Mat& img, const std::vector<pipeline::SignDetection>& d,
     cv::putText(img, label, {r.x, std::max(8, r.y - 2)}, cv::FONT_HERSHEY_SIMPLEX, 0.3, colour, 1,
                 cv::LINE_AA);
   }
+}
+
+nlohmann::json tusimpleJson(const ground_truth::TusimpleTotals& t) {
+  return {{"accuracy", rate(t.accuracy())}, {"fp", rate(t.fp())}, {"fn", rate(t.fn())}};
+}
+
+nlohmann::json culaneJson(const ground_truth::CulaneTotals& t) {
+  return {{"precision", rate(t.precision())}, {"recall", rate(t.recall())}, {"f1", rate(t.f1())}};
+}
+
+// Adds each track's change since the previous frame (ids persist across frames).
+void addJitter(const std::vector<pipeline::TrackedLane>& tracks,
+               std::map<int, pipeline::PolarLine>& last, LaneJitterTotals& j) {
+  std::map<int, pipeline::PolarLine> now;
+  for (const auto& tl : tracks) {
+    const auto it = last.find(tl.id);
+    if (it != last.end()) {
+      const pipeline::PolarDelta d = pipeline::polarDelta(it->second, tl.line);
+      j.sum_dr_px += d.dr_px;
+      j.sum_dtheta_deg += d.dtheta_deg;
+      ++j.pairs;
+    }
+    now[tl.id] = tl.line;
+  }
+  last = std::move(now);
 }
 
 nlohmann::json laneJson(const ground_truth::LaneScoreTotals& t) {
@@ -297,6 +324,10 @@ const char* const kStages[] = {"sim",
                                "ground_truth",
                                "lanes_mht",
                                "lanes_classical",
+                               "lanes_houghp",
+                               "lanes_udacity",
+                               "lanes_tracking",
+                               "lanes_metrics",
                                "sign_detection",
                                "sign_detection_peer",
                                "sign_classification",
@@ -310,9 +341,30 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
   m["frames_planned"] = res.frames_planned;
   m["ended_early"] = res.ended_early;
   m["seed"] = sc.seed;
-  m["lanes"] = {{"mht", laneJson(res.mht)},
-                {"classical", laneJson(res.classical)},
-                {"gt_boundaries", res.gt_boundaries}};
+  nlohmann::json methods = nlohmann::json::object();
+  for (const char* name : {"mht", "classical", "houghp", "udacity", "mht_hmm"}) {
+    const auto it = res.lane_methods.find(name);
+    const LaneMethodTotals t = it == res.lane_methods.end() ? LaneMethodTotals{} : it->second;
+    methods[name] = {{"thesis", laneJson(t.thesis)},
+                     {"tusimple", tusimpleJson(t.tusimple)},
+                     {"culane", culaneJson(t.culane)}};
+  }
+  const auto hmm = res.lane_methods.find("mht_hmm");
+  const LaneMethodTotals tracked = hmm == res.lane_methods.end() ? LaneMethodTotals{} : hmm->second;
+  m["lanes"] = {
+      {"mht", laneJson(res.mht)},
+      {"classical", laneJson(res.classical)},
+      {"tracked", laneJson(tracked.thesis)},
+      {"tusimple", tusimpleJson(tracked.tusimple)},
+      {"culane", culaneJson(tracked.culane)},
+      {"jitter",
+       {{"hmm",
+         {{"r_px", rate(res.jitter_hmm.drPx())}, {"theta_deg", rate(res.jitter_hmm.dthetaDeg())}}},
+        {"none",
+         {{"r_px", rate(res.jitter_none.drPx())},
+          {"theta_deg", rate(res.jitter_none.dthetaDeg())}}}}},
+      {"methods", methods},
+      {"gt_boundaries", res.gt_boundaries}};
   m["signs_gt"] = {{"placed", res.signs_placed},
                    {"views", res.sign_views},
                    {"views_counted", res.sign_views_counted}};
@@ -371,6 +423,13 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   const sim::PinholeCamera& camera = world.camera();
   auto mht = pipeline::makeMhtDetector();
   auto classical = pipeline::makeClassicalDetector();
+  auto houghp = pipeline::makeHoughPDetector();
+  auto udacity = pipeline::makeUdacityDetector();
+  auto hmm_tracker = pipeline::makeHmmTracker();
+  auto no_tracker = pipeline::makeNoTracker();
+  std::map<int, pipeline::PolarLine> last_hmm, last_none;
+  const cv::Size frame_size(sc.camera.width, sc.camera.height);
+  const std::vector<int> h_samples = ground_truth::tusimpleHSamples(sc.camera.height);
   auto sign_detector = pipeline::makeGaSignDetector(opt.sign_params, sc.seed);
   auto peer_detector = opt.sign_peer ? pipeline::makePeerSignDetector(opt.peer_params) : nullptr;
   const pipeline::PolarFrame ref = pipeline::thesisReference(sc.camera.width, sc.camera.height);
@@ -448,6 +507,18 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     t = Clock::now();
     const pipeline::LaneResult rc = classical->detect(frame);
     times["lanes_classical"].push_back(msSince(t));
+    t = Clock::now();
+    const pipeline::LaneResult rh = houghp->detect(frame);
+    times["lanes_houghp"].push_back(msSince(t));
+    t = Clock::now();
+    const pipeline::LaneResult ru = udacity->detect(frame);
+    times["lanes_udacity"].push_back(msSince(t));
+    t = Clock::now();
+    const std::vector<pipeline::TrackedLane> tracked = hmm_tracker->update(rm.lanes);
+    times["lanes_tracking"].push_back(msSince(t));
+    const std::vector<pipeline::TrackedLane> untracked = no_tracker->update(rm.lanes);
+    addJitter(tracked, last_hmm, res.jitter_hmm);
+    addJitter(untracked, last_none, res.jitter_none);
 
     t = Clock::now();
     pipeline::SignResult rs = sign_detector->detect(frame);
@@ -469,6 +540,39 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     const auto scl = ground_truth::scoreLanes(gt, rc.lanes);
     res.mht.add(sm);
     res.classical.add(scl);
+
+    // Issue 6: every lane method scored three ways on the same frames.
+    t = Clock::now();
+    {
+      const std::vector<ground_truth::LanePolyline> gt_lanes =
+          ground_truth::lanesFromGroundTruth(gt);
+      const auto gt_x = ground_truth::tusimpleLanes(gt_lanes, h_samples, frame_size.width);
+      std::vector<pipeline::PolarLine> hmm_lines;
+      for (const auto& tl : tracked) hmm_lines.push_back(tl.line);
+      auto score = [&](const char* name, const std::vector<pipeline::PolarLine>& lines,
+                       const std::vector<std::vector<cv::Point2d>>* polylines) {
+        LaneMethodTotals& m = res.lane_methods[name];
+        m.thesis.add(ground_truth::scoreLanes(gt, lines));
+        std::vector<ground_truth::LanePolyline> pred =
+            polylines && polylines->size() == lines.size()
+                ? *polylines
+                : ground_truth::lanesFromLines(lines, frame_size);
+        pred.erase(
+            std::remove_if(pred.begin(), pred.end(), [](const auto& l) { return l.size() < 2; }),
+            pred.end());
+        m.tusimple.add(ground_truth::scoreTusimple(
+            ground_truth::tusimpleLanes(pred, h_samples, frame_size.width), gt_x, h_samples,
+            frame_size.width));
+        m.culane.add(ground_truth::scoreCulane(pred, gt_lanes, frame_size));
+      };
+      score("mht", rm.lanes, &rm.polylines);
+      score("classical", rc.lanes, &rc.polylines);
+      score("houghp", rh.lanes, &rh.polylines);
+      score("udacity", ru.lanes, &ru.polylines);
+      score("mht_hmm", hmm_lines, nullptr);
+    }
+    times["lanes_metrics"].push_back(msSince(t));
+    t = Clock::now();
     const auto ss = ground_truth::scoreSigns(sign_gt, rs.signs);
     res.signs.add(sign_gt, rs.signs, ss);
     if (opt.sign_model) res.classification.add(sign_gt, rs.signs, ss);
@@ -622,6 +726,22 @@ void printSummary(const RunResult& r, std::ostream& os) {
     os << std::left << std::setw(12) << name << std::right << std::setw(8) << t->tp << std::setw(8)
        << t->fn << std::setw(8) << t->fp << std::setw(10) << pct(t->recall()) << std::setw(11)
        << pct(t->precision()) << std::setw(8) << pct(t->f1()) << "\n";
+  }
+  if (!r.lane_methods.empty()) {
+    os << "\n"
+       << std::left << std::setw(12) << "lane method" << std::right << std::setw(11) << "thesis f1"
+       << std::setw(14) << "tusimple acc" << std::setw(11) << "culane f1"
+       << "\n";
+    for (const char* name : {"mht", "mht_hmm", "classical", "houghp", "udacity"}) {
+      const auto it = r.lane_methods.find(name);
+      if (it == r.lane_methods.end()) continue;
+      os << std::left << std::setw(12) << name << std::right << std::setw(11)
+         << pct(it->second.thesis.f1()) << std::setw(14) << pct(it->second.tusimple.accuracy())
+         << std::setw(11) << pct(it->second.culane.f1()) << "\n";
+    }
+    os << "lane jitter per frame, HMM vs untracked: " << pct(r.jitter_hmm.drPx()) << " vs "
+       << pct(r.jitter_none.drPx()) << " px, " << pct(r.jitter_hmm.dthetaDeg()) << " vs "
+       << pct(r.jitter_none.dthetaDeg()) << " deg\n";
   }
   os << "\n"
      << std::left << std::setw(16) << "signs" << std::right << std::setw(7) << "gt" << std::setw(7)

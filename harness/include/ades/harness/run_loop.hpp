@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ades/ground_truth/lane_metrics.hpp"
 #include "ades/ground_truth/lane_scoring.hpp"
 #include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
@@ -33,6 +34,21 @@ struct RunOptions {
   std::string sign_model_path;  ///< reported in metrics.json classification.model
 };
 
+/// One lane method's scores over a run: the thesis' (r, θ) matching, TuSimple and CULane.
+struct LaneMethodTotals {
+  ground_truth::LaneScoreTotals thesis;
+  ground_truth::TusimpleTotals tusimple;
+  ground_truth::CulaneTotals culane;
+};
+
+/// Frame-to-frame change of tracked lines: the mean over consecutive frames of one track.
+struct LaneJitterTotals {
+  double sum_dr_px = 0.0, sum_dtheta_deg = 0.0;
+  long pairs = 0;
+  double drPx() const { return pairs ? sum_dr_px / double(pairs) : NAN; }
+  double dthetaDeg() const { return pairs ? sum_dtheta_deg / double(pairs) : NAN; }
+};
+
 /// Median and 95th percentile of a stage's per-frame time.
 struct StageTiming {
   double median_ms = 0.0;  ///< ms
@@ -46,6 +62,11 @@ struct RunResult {
   bool ended_early = false;  ///< the ego left the network before the duration
   ground_truth::LaneScoreTotals mht;
   ground_truth::LaneScoreTotals classical;
+  /// Every lane method on the same frames (issue 6): "mht", "classical", "houghp", "udacity"
+  /// and "mht_hmm" (the MHT's lanes through the thesis' HMM tracker).
+  std::map<std::string, LaneMethodTotals> lane_methods;
+  LaneJitterTotals jitter_hmm;                    ///< the HMM tracker's lines
+  LaneJitterTotals jitter_none;                   ///< the MHT's lines with ids by association only
   long gt_boundaries = 0;                         ///< ground-truth boundaries over all frames
   long signs_placed = 0;                          ///< signs in the world
   long sign_views = 0;                            ///< (sign, frame) pairs in view
