@@ -130,10 +130,13 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand(
       "run",
       "Drive a scenario: per frame step SUMO, render a 512x288 camera frame, compute lane and "
-      "sign ground truth, detect lanes (MHT and classical Hough) and signs (the thesis' GA and "
-      "the HoughCircles / approxPolyDP peer) and score them. Prints a score table and writes "
-      "metrics.json, frames.csv, ground_truth.jsonl and detections.jsonl (and video.mp4 with "
-      "--video) to the output folder. "
+      "sign ground truth, detect lanes (MHT, MHT + HMM tracking, classical Hough, and the "
+      "HoughLinesP and Udacity-style peers) and signs (the thesis' GA and the HoughCircles / "
+      "approxPolyDP peer), classify the GA's signs with a model (models/default.model unless "
+      "--model or --no-classify), and score them all (lanes also by TuSimple and CULane rules). "
+      "Prints a score table and writes metrics.json, frames.csv, ground_truth.jsonl, "
+      "detections.jsonl, confusion_<shape>.{csv,png} with a model (and video.mp4 with --video) "
+      "to the output folder. "
       "Exit codes: 0 ok, 1 run failed, 2 bad scenario or usage, 3 an `expect` threshold failed.");
   run->add_option("scenario", scenario, "Scenario YAML file (see README: Scenario format)")
       ->required()
@@ -256,7 +259,8 @@ int main(int argc, char** argv) {
       "and side; lighting cycled; traffic 0, 8, 16 vehicles/km), keeps every detection matched "
       "to a target, trains each --models spec (FEATURE+CLASSIFIER[:key=value,...]; features "
       "grid, polar, surf, hog; classifiers delta_rule, backprop, lm, svm_linear, svm_poly, "
-      "svm_rbf; settings alpha, lr, epochs, hidden or c, degree, gamma) on the training scenes "
+      "svm_rbf; settings alpha, lr, epochs, hidden or c, degree, gamma; any: threshold, grid_crop) "
+      "on the training scenes "
       "and scores it on the held-out ones. Writes OUT/dataset/ (samples.csv, crops.png, "
       "views.json; or to --dataset), OUT/<spec>.model, OUT/confusion_<spec>_<shape>.{csv,png} "
       "and OUT/report.json, and prints a summary. Exit codes: 0 ok, 1 failed, 2 bad input "
