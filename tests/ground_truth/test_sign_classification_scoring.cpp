@@ -10,6 +10,7 @@
 #include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
 #include "ades/sim/sign_catalog.hpp"
+#include "sign_gt_fixture.hpp"
 
 namespace ades::ground_truth {
 namespace {
@@ -23,16 +24,7 @@ constexpr int kBendLeft = 1;  // red-rimmed triangles: triangle targets
 constexpr int kBendRight = 2;
 constexpr int kBlueDisc = 111;  // no red rim: no target
 
-SignGt gtAt(int instance, int class_id, cv::Rect2d box, bool counted = true) {
-  SignGt g;
-  g.instance_id = instance;
-  g.class_id = class_id;
-  g.shape = sim::findSignClass(class_id)->shape;
-  g.bbox = box;
-  g.bbox_unclipped = box;
-  g.counted = counted;
-  return g;
-}
+using test::gtAt;
 
 SignDetection detAt(cv::Rect2d box, SignShape shape, int class_id) {
   SignDetection d;

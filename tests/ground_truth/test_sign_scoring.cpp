@@ -4,6 +4,7 @@
 
 #include "ades/ground_truth/sign_scoring.hpp"
 #include "ades/sim/sign_catalog.hpp"
+#include "sign_gt_fixture.hpp"
 
 namespace ades::ground_truth {
 namespace {
@@ -22,16 +23,7 @@ const int kRedCircle = classOf(sim::SignShape::kCircle, true);
 const int kRedTriangle = classOf(sim::SignShape::kTriangle, true);
 const int kPlainCircle = classOf(sim::SignShape::kCircle, false);  // e.g. a blue disc
 
-SignGt gtAt(int instance, int class_id, cv::Rect2d box, bool counted = true) {
-  SignGt g;
-  g.instance_id = instance;
-  g.class_id = class_id;
-  g.shape = sim::findSignClass(class_id)->shape;
-  g.bbox = box;
-  g.bbox_unclipped = box;
-  g.counted = counted;
-  return g;
-}
+using test::gtAt;
 
 SignDetection detAt(cv::Rect2d box, SignShape shape, int track = -1) {
   SignDetection d;
