@@ -7,6 +7,7 @@ add_library(ades_harness
   src/sign_tables_5.cpp
   src/sign_model_io.cpp
   src/confusion_image.cpp
+  src/lane_bench.cpp
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ades/harness/detect.hpp"
+#include "ades/harness/lane_bench.hpp"
 #include "ades/harness/run_loop.hpp"
 #include "ades/harness/scenario_world.hpp"
 #include "ades/harness/sign_tables.hpp"
@@ -367,6 +368,20 @@ int main(int argc, char** argv) {
   lighting->add_option("--out", sweep_opt.out_dir, "Output folder (default out/lighting)");
   lighting->add_flag("-q,--quiet", bench_quiet, "No progress output on stderr");
 
+  ades::harness::LaneBenchOptions lanes_opt;
+  CLI::App* lanes = bench->add_subcommand(
+      "lanes",
+      "Every lane method (MHT, MHT + HMM, classical Hough, HoughLinesP, Udacity-style) on the "
+      "same frames of each scenario, scored by the thesis' (r, theta) matching, TuSimple "
+      "(lane.py rules) and CULane F1, with ms per frame; one table over the scenario library. "
+      "Writes lane_bench.{md,csv,json}.");
+  lanes->add_option("--scenarios", lanes_opt.scenarios, "Scenario files (default: the library)")
+      ->check(CLI::ExistingFile);
+  lanes->add_option("--frames", lanes_opt.max_frames, "At most N frames per scenario")
+      ->check(CLI::NonNegativeNumber);
+  lanes->add_option("--out", lanes_opt.out_dir, "Output folder (default out/lanes)");
+  lanes->add_flag("-q,--quiet", bench_quiet, "No progress output on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -427,6 +442,14 @@ int main(int argc, char** argv) {
         tables_opt.scenarios = ades::harness::defaultChapter4Scenarios(ADES_SCENARIO_DIR);
       tables_opt.progress = !bench_quiet;
       ades::harness::runChapter4Tables(tables_opt, std::cout);
+      return 0;
+    }
+    if (lanes->parsed()) {
+      cv::setNumThreads(1);
+      if (lanes_opt.scenarios.empty())
+        lanes_opt.scenarios = ades::harness::libraryScenarios(ADES_SCENARIO_DIR);
+      lanes_opt.progress = !bench_quiet;
+      ades::harness::runLaneBench(lanes_opt, std::cout);
       return 0;
     }
     if (lighting->parsed()) {

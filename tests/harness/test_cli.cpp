@@ -162,6 +162,25 @@ TEST(Cli, TablesRefuseAnotherChapter) {
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
+TEST(Cli, LaneBenchScoresEveryMethodOnTheSameFrames) {
+  const fs::path out = freshDir("lanes");
+  const std::string sd = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
+  const Result r =
+      runCli("bench lanes -q --frames 20 --scenarios " + sd + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream f(out / "lane_bench.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  ASSERT_EQ(j.size(), 5u);  // mht, mht_hmm, classical, houghp, udacity
+  for (const auto& row : j) {
+    EXPECT_EQ(row["scenario"], "straight_day");
+    EXPECT_EQ(row["frames"], 20);
+    // Every method sees the same frames; on the day baseline each finds some lanes.
+    EXPECT_GT(row["tusimple"]["accuracy"].get<double>(), 0.3) << row.dump();
+  }
+  EXPECT_TRUE(fs::exists(out / "lane_bench.md"));
+  EXPECT_TRUE(fs::exists(out / "lane_bench.csv"));
+}
+
 TEST(Cli, LightingSweepWritesCsvJsonAndChart) {
   const fs::path out = freshDir("lighting");
   const Result r = runCli(std::string("bench lighting -q --frames 10 --presets day night --out ") +
