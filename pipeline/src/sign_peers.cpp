@@ -17,6 +17,17 @@
 namespace ades::pipeline {
 namespace {
 
+// Appends a detection unless it overlaps one of out[first..] by more than max_overlap (IoU).
+void addUnlessOverlapping(std::vector<SignDetection>& out, size_t first, const cv::Rect2d& box,
+                          SignShape shape, double max_overlap) {
+  for (size_t k = first; k < out.size(); ++k)
+    if (boxIou(out[k].bbox, box) > max_overlap) return;
+  SignDetection d;
+  d.shape = shape;
+  d.bbox = box;
+  out.push_back(d);
+}
+
 bool redAt(const cv::Mat& mask, double x, double y) {
   const int ix = static_cast<int>(std::lround(x)), iy = static_cast<int>(std::lround(y));
   return ix >= 0 && iy >= 0 && ix < mask.cols && iy < mask.rows && mask.at<uchar>(iy, ix) != 0;
@@ -172,13 +183,7 @@ class PeerSignDetector : public SignDetector {
       // cx, cy are pixel-index coordinates; boxes have pixel i spanning [i, i + 1].
       const cv::Rect2d box(cx + 0.5 - r_out, cy + 0.5 - r_out, 2 * r_out, 2 * r_out);
       // Centres closer than min_dist may be one sign: the better-voted one (first) stays.
-      bool dup = false;
-      for (size_t j = first; j < out.size(); ++j) dup |= boxIou(out[j].bbox, box) > c.max_overlap;
-      if (dup) continue;
-      SignDetection d;
-      d.shape = SignShape::kCircle;
-      d.bbox = box;
-      out.push_back(d);
+      addUnlessOverlapping(out, first, box, SignShape::kCircle, c.max_overlap);
     }
   }
 
@@ -254,13 +259,7 @@ class PeerSignDetector : public SignDetector {
       // Vertices are pixel indices; the face spans to their pixels' far edges.
       const cv::Rect2d box(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
       // An outline and its own hole give the same sign: keep the first.
-      bool dup = false;
-      for (size_t k = first; k < out.size(); ++k) dup |= boxIou(out[k].bbox, box) > t.max_overlap;
-      if (dup) continue;
-      SignDetection d;
-      d.shape = SignShape::kTriangle;
-      d.bbox = box;
-      out.push_back(d);
+      addUnlessOverlapping(out, first, box, SignShape::kTriangle, t.max_overlap);
     }
   }
 
