@@ -323,6 +323,7 @@ const char* const kStages[] = {"sim",
                                "effects",
                                "ground_truth",
                                "lanes_mht",
+                               "lanes_mht_robust",
                                "lanes_classical",
                                "lanes_houghp",
                                "lanes_udacity",
@@ -342,7 +343,8 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
   m["ended_early"] = res.ended_early;
   m["seed"] = sc.seed;
   nlohmann::json methods = nlohmann::json::object();
-  for (const char* name : {"mht", "classical", "houghp", "udacity", "mht_hmm"}) {
+  for (const char* name :
+       {"mht", "classical", "houghp", "udacity", "mht_hmm", "mht_robust", "mht_robust_hmm"}) {
     const auto it = res.lane_methods.find(name);
     const LaneMethodTotals t = it == res.lane_methods.end() ? LaneMethodTotals{} : it->second;
     methods[name] = {{"thesis", laneJson(t.thesis)},
@@ -422,6 +424,8 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   const sim::RoadNetwork& net = world.network();
   const sim::PinholeCamera& camera = world.camera();
   auto mht = pipeline::makeMhtDetector();
+  auto mht_robust = pipeline::makeMhtDetector(pipeline::robustMhtParams());
+  auto robust_tracker = pipeline::makeHmmTracker();
   auto classical = pipeline::makeClassicalDetector();
   auto houghp = pipeline::makeHoughPDetector();
   auto udacity = pipeline::makeUdacityDetector();
@@ -457,6 +461,8 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
 
   std::ostringstream gt_lines;   // ground_truth.jsonl: one JSON object per frame
   std::ostringstream det_lines;  // detections.jsonl: the sign detectors' output per frame
+  // tusimple_<key>.jsonl: TuSimple label ("gt") and submission (each lane method) lines
+  std::map<std::string, std::ostringstream> tusimple_lines;
   std::ostringstream csv;
   csv << std::setprecision(10);
   csv << "frame,time_s,x_m,y_m,z_m,heading_rad,speed_mps,lane_id,lane_index,lateral_offset_m,"
@@ -505,6 +511,10 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     const pipeline::LaneResult rm = mht->detect(frame);
     times["lanes_mht"].push_back(msSince(t));
     t = Clock::now();
+    const pipeline::LaneResult rr = mht_robust->detect(frame);
+    times["lanes_mht_robust"].push_back(msSince(t));
+    const std::vector<pipeline::TrackedLane> tracked_robust = robust_tracker->update(rr.lanes);
+    t = Clock::now();
     const pipeline::LaneResult rc = classical->detect(frame);
     times["lanes_classical"].push_back(msSince(t));
     t = Clock::now();
@@ -549,27 +559,38 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
       const auto gt_x = ground_truth::tusimpleLanes(gt_lanes, h_samples, frame_size.width);
       std::vector<pipeline::PolarLine> hmm_lines;
       for (const auto& tl : tracked) hmm_lines.push_back(tl.line);
+      const auto hmm_polylines = pipeline::trackedLanePolylines(tracked, rm, frame_size);
+      char raw_file[32];
+      std::snprintf(raw_file, sizeof raw_file, "frame_%05ld.png", k);
+      if (opt.write_outputs)
+        tusimple_lines["gt"] << ground_truth::tusimpleJsonLine(gt_x, h_samples, raw_file) << '\n';
       auto score = [&](const char* name, const std::vector<pipeline::PolarLine>& lines,
-                       const std::vector<std::vector<cv::Point2d>>* polylines) {
+                       const std::vector<std::vector<cv::Point2d>>& polylines, double ms) {
         LaneMethodTotals& m = res.lane_methods[name];
         m.thesis.add(ground_truth::scoreLanes(gt, lines));
-        std::vector<ground_truth::LanePolyline> pred =
-            polylines && polylines->size() == lines.size()
-                ? *polylines
-                : ground_truth::lanesFromLines(lines, frame_size);
+        std::vector<ground_truth::LanePolyline> pred = polylines;
         pred.erase(
             std::remove_if(pred.begin(), pred.end(), [](const auto& l) { return l.size() < 2; }),
             pred.end());
-        m.tusimple.add(ground_truth::scoreTusimple(
-            ground_truth::tusimpleLanes(pred, h_samples, frame_size.width), gt_x, h_samples,
-            frame_size.width));
+        const auto pred_x = ground_truth::tusimpleLanes(pred, h_samples, frame_size.width);
+        m.tusimple.add(ground_truth::scoreTusimple(pred_x, gt_x, h_samples, frame_size.width));
         m.culane.add(ground_truth::scoreCulane(pred, gt_lanes, frame_size));
+        if (opt.write_outputs)
+          tusimple_lines[name] << ground_truth::tusimpleJsonLine(pred_x, h_samples, raw_file, ms)
+                               << '\n';
       };
-      score("mht", rm.lanes, &rm.polylines);
-      score("classical", rc.lanes, &rc.polylines);
-      score("houghp", rh.lanes, &rh.polylines);
-      score("udacity", ru.lanes, &ru.polylines);
-      score("mht_hmm", hmm_lines, nullptr);
+      score("mht", rm.lanes, rm.polylines, times["lanes_mht"].back());
+      score("classical", rc.lanes, rc.polylines, times["lanes_classical"].back());
+      score("houghp", rh.lanes, rh.polylines, times["lanes_houghp"].back());
+      score("udacity", ru.lanes, ru.polylines, times["lanes_udacity"].back());
+      score("mht_hmm", hmm_lines, hmm_polylines,
+            times["lanes_mht"].back() + times["lanes_tracking"].back());
+      std::vector<pipeline::PolarLine> robust_lines;
+      for (const auto& tl : tracked_robust) robust_lines.push_back(tl.line);
+      score("mht_robust", rr.lanes, rr.polylines, times["lanes_mht_robust"].back());
+      score("mht_robust_hmm", robust_lines,
+            pipeline::trackedLanePolylines(tracked_robust, rr, frame_size),
+            times["lanes_mht_robust"].back());
     }
     times["lanes_metrics"].push_back(msSince(t));
     t = Clock::now();
@@ -658,6 +679,8 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     writeAtomically(out_dir / "frames.csv", csv.str());
     writeAtomically(out_dir / "ground_truth.jsonl", gt_lines.str());
     writeAtomically(out_dir / "detections.jsonl", det_lines.str());
+    for (const auto& [key, text] : tusimple_lines)
+      writeAtomically(out_dir / ("tusimple_" + key + ".jsonl"), text.str());
     if (opt.sign_model) writeConfusion(*opt.sign_model, res.classification, out_dir);
     writeAtomically(out_dir / "metrics.json", res.metrics_json);
   }
@@ -732,7 +755,8 @@ void printSummary(const RunResult& r, std::ostream& os) {
        << std::left << std::setw(12) << "lane method" << std::right << std::setw(11) << "thesis f1"
        << std::setw(14) << "tusimple acc" << std::setw(11) << "culane f1"
        << "\n";
-    for (const char* name : {"mht", "mht_hmm", "classical", "houghp", "udacity"}) {
+    for (const char* name :
+         {"mht", "mht_hmm", "mht_robust", "mht_robust_hmm", "classical", "houghp", "udacity"}) {
       const auto it = r.lane_methods.find(name);
       if (it == r.lane_methods.end()) continue;
       os << std::left << std::setw(12) << name << std::right << std::setw(11)

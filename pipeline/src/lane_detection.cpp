@@ -127,6 +127,33 @@ void fitQuadratic(const std::vector<Piece>& pieces, std::vector<cv::Point2d>& po
   }
 }
 
+/// Moves the point `from` along the direction (from - toward) until row v_target, stopping at
+/// the columns [-0.5, cols - 0.5]; false when the segment is horizontal or already there.
+bool extendTo(const cv::Point2d& from, const cv::Point2d& toward, double v_target, int cols,
+              cv::Point2d& out) {
+  const double dv = from.y - toward.y;
+  if (std::abs(dv) < 1e-9 || std::abs(v_target - from.y) < 1e-9) return false;
+  double t = (v_target - from.y) / dv;  // multiples of (from - toward)
+  if (t <= 0) return false;
+  const double du = from.x - toward.x;
+  const double u = from.x + t * du;
+  if (u < -0.5 || u > cols - 0.5) t = ((u < -0.5 ? -0.5 : cols - 0.5) - from.x) / du;
+  if (t <= 1e-9) return false;
+  out = {from.x + t * du, from.y + t * dv};
+  return true;
+}
+
+/// extend_polylines of MhtParams: near end to v_bottom, far end to v_top.
+void extendPolyline(std::vector<cv::Point2d>& poly, int cols, double v_top, double v_bottom) {
+  if (poly.size() < 2) return;
+  cv::Point2d q;
+  if (poly.front().y < v_bottom && extendTo(poly[0], poly[1], v_bottom, cols, q))
+    poly.insert(poly.begin(), q);
+  const size_t n = poly.size();
+  if (poly.back().y > v_top && extendTo(poly[n - 1], poly[n - 2], v_top, cols, q))
+    poly.push_back(q);
+}
+
 void fillLinePolylines(LaneResult& res, int cols, int rows, int roi_rows) {
   res.polylines.clear();
   for (const PolarLine& l : res.lanes)
@@ -175,6 +202,9 @@ class MhtDetector final : public LaneDetector {
       }
       band_top += h;
     }
+    if (p_.min_slant_deg > 0) dropFlatCandidates(res.candidates);
+    cols_ = bgr.cols;
+    rows_ = bgr.rows;
     res.lanes = groupLinesImpl(res.candidates, p_.group_theta_deg, p_.group_r_px,
                                p_.min_cluster_intensity, p_.max_lanes, &lane_of_);
     buildPolylines(res, global);
@@ -198,10 +228,27 @@ class MhtDetector final : public LaneDetector {
       std::vector<cv::Point2d>& poly = res.polylines[lane];
       poly = joinPieces(pieces_);
       if (p_.fit_polynomial) fitQuadratic(pieces_, poly);
+      if (p_.extend_polylines) extendPolyline(poly, cols_, rows_ - p_.roi_rows - 0.5, rows_ - 0.5);
     }
   }
 
+  /// Drops candidates within min_slant_deg of horizontal, and their cells.
+  void dropFlatCandidates(std::vector<PolarLine>& cands) {
+    size_t out = 0;
+    for (size_t i = 0; i < cands.size(); ++i) {
+      // Direction (-sin, cos) of a Y-up line: its angle to the horizontal is |90 - theta|.
+      const double slant = 90.0 - std::abs(90.0 - normalizeLine(cands[i]).theta_deg);
+      if (slant < p_.min_slant_deg) continue;
+      cands[out] = cands[i];
+      cells_[out] = cells_[i];
+      ++out;
+    }
+    cands.resize(out);
+    cells_.resize(out);
+  }
+
   MhtParams p_;
+  int cols_ = 0, rows_ = 0;
   cv::Mat binary_;
   HoughAccumulator hough_;
   std::vector<Cell> cells_;  // per candidate, the partition it came from
@@ -335,6 +382,59 @@ std::vector<cv::Point2d> linePolyline(const PolarLine& lane, int cols, int rows,
   return {p0, p1};
 }
 
+namespace {
+
+/// The ridge check of RemapParams on a remapped mask, in place: per row, each run is first cut
+/// to its core (pixels at least ridge_core_ratio x its brightest), which splits a marking from a
+/// lighter gutter or curb it touches; then each core run must be short and darker on both sides.
+void keepRidges(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& p) {
+  CV_Assert(p.ridge_ratio > 0 && p.ridge_side_px > 0 && p.ridge_max_run_px > 0);
+  CV_Assert(p.ridge_threshold_scale > 0 && p.ridge_threshold_scale <= 1);
+  CV_Assert(p.ridge_core_ratio >= 0 && p.ridge_core_ratio <= 1);
+  const int cols = bgr.cols;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const uchar* src = bgr.ptr<uchar>(y);
+    uchar* dst = binary.ptr<uchar>(y);
+    auto level = [&](int x) { return static_cast<int>(std::min(src[3 * x + 1], src[3 * x + 2])); };
+    // [a, b) runs of marked pixels, each handed to f(a, b, peak).
+    auto forRuns = [&](auto&& f) {
+      for (int a = 0; a < cols;) {
+        if (!dst[a]) {
+          ++a;
+          continue;
+        }
+        int b = a, peak = 0;
+        for (; b < cols && dst[b]; ++b) peak = std::max(peak, level(b));
+        f(a, b, peak);
+        a = b;
+      }
+    };
+    forRuns([&](int a, int b, int peak) {
+      const double core = p.ridge_core_ratio * peak;
+      for (int x = a; x < b; ++x)
+        if (level(x) < core) dst[x] = 0;
+    });
+    forRuns([&](int a, int b, int peak) {
+      bool keep = b - a <= p.ridge_max_run_px;
+      const double limit = p.ridge_ratio * peak;
+      if (keep && a > 0) {
+        int side = 255;
+        for (int x = std::max(0, a - p.ridge_side_px); x < a; ++x) side = std::min(side, level(x));
+        keep = side <= limit;
+      }
+      if (keep && b < cols) {
+        int side = 255;
+        for (int x = b; x < std::min(cols, b + p.ridge_side_px); ++x)
+          side = std::min(side, level(x));
+        keep = side <= limit;
+      }
+      if (!keep) std::fill(dst + a, dst + b, 0);
+    });
+  }
+}
+
+}  // namespace
+
 RemapParams effectiveRemap(const cv::Mat& bgr, const RemapParams& p) {
   RemapParams out = p;
   out.adaptive = false;
@@ -370,7 +470,9 @@ void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& params)
   binary.create(bgr.size(), CV_8UC1);
   // Table 3.2: R' = R > low_max, G' = G > low_max, B' = B > mid_max. White (1,1,1) and yellow
   // (1,1,0) are exactly R' && G', so blue never decides and is not read.
-  const int t = p.low_max;
+  const int t = params.ridge_check
+                    ? static_cast<int>(std::lround(params.ridge_threshold_scale * p.low_max))
+                    : p.low_max;
   for (int y = 0; y < bgr.rows; ++y) {
     const uchar* src = bgr.ptr<uchar>(y);
     uchar* dst = binary.ptr<uchar>(y);
@@ -386,6 +488,18 @@ void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& params)
 #endif
     for (; x < bgr.cols; ++x) dst[x] = (src[3 * x + 1] > t) & (src[3 * x + 2] > t) ? 255 : 0;
   }
+  if (params.ridge_check) keepRidges(bgr, binary, params);
+}
+
+MhtParams robustMhtParams() {
+  MhtParams p;
+  p.remap.adaptive = true;
+  p.remap.ridge_check = true;
+  p.fit_polynomial = true;
+  p.extend_polylines = true;
+  p.min_slant_deg = 8.0;
+  p.max_lanes = 4;
+  return p;
 }
 
 LaneResult detectLanesMht(const cv::Mat& bgr, const MhtParams& p) {

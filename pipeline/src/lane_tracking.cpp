@@ -422,6 +422,7 @@ class ManagedTracker final : public LaneTracker {
       t.filter->predict();
       t.lane.line = t.filter->line();
       t.lane.updated_this_frame = false;
+      t.lane.detection = -1;
     }
     // Greedy association on the normalised gated distance, best pairs first.
     pairs_.clear();
@@ -444,6 +445,7 @@ class ManagedTracker final : public LaneTracker {
       t.filter->correct(detections[pr.det]);
       t.lane.line = t.filter->line();
       t.lane.updated_this_frame = true;
+      t.lane.detection = pr.det;
     }
     for (auto& t : tracks_) {
       ++t.lane.age;
@@ -461,6 +463,7 @@ class ManagedTracker final : public LaneTracker {
       t.lane.age = 1;
       t.lane.misses = 0;
       t.lane.updated_this_frame = true;
+      t.lane.detection = static_cast<int>(di);
       tracks_.push_back(std::move(t));
     }
     std::vector<TrackedLane> out;
@@ -512,6 +515,33 @@ std::unique_ptr<LaneTracker> makeKalmanTracker(const KalmanTrackerParams& p) {
 std::unique_ptr<LaneTracker> makeNoTracker(const TrackManagementParams& p) {
   return std::make_unique<ManagedTracker>(
       "none", p, [](const PolarLine& d) { return std::make_unique<PassThroughFilter>(d); });
+}
+
+std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<TrackedLane>& tracks,
+                                                           const LaneResult& detections,
+                                                           cv::Size frame, int roi_rows) {
+  CV_Assert(frame.width > 0 && frame.height > 0 && roi_rows > 0 && roi_rows <= frame.height);
+  const PolarFrame ref = thesisReference(frame.width, frame.height);
+  std::vector<std::vector<cv::Point2d>> out;
+  out.reserve(tracks.size());
+  for (const TrackedLane& t : tracks) {
+    const int d = t.updated_this_frame ? t.detection : -1;
+    const bool has_poly = d >= 0 && d < static_cast<int>(detections.lanes.size()) &&
+                          d < static_cast<int>(detections.polylines.size()) &&
+                          detections.polylines[d].size() >= 2;
+    if (!has_poly) {
+      out.push_back(linePolyline(t.line, frame.width, frame.height, roi_rows));
+      continue;
+    }
+    std::vector<cv::Point2d> poly = detections.polylines[d];
+    for (cv::Point2d& q : poly) {
+      const double shift =
+          columnAtRow(t.line, ref, q.y) - columnAtRow(detections.lanes[d], ref, q.y);
+      if (std::isfinite(shift)) q.x += shift;
+    }
+    out.push_back(std::move(poly));
+  }
+  return out;
 }
 
 LaneJitter laneJitter(const std::vector<PolarLine>& sequence) {

@@ -39,6 +39,26 @@ struct RemapParams {
   double adaptive_dead_band = 0.15;
   double adaptive_min_scale = 0.3;   ///< floor of s: a black frame must not mark its noise (ours)
   double adaptive_max_scale = 1.25;  ///< ceiling of s: 175 * 1.25 = 219 < 255 (fog; ours)
+
+  /// Ridge check (ours): a painted line is a bright ridge on darker asphalt, so a run of
+  /// marked pixels along a row is kept only when it is at most ridge_max_run_px long and the
+  /// darkest min(R, G) within ridge_side_px beyond each of its ends is at most ridge_ratio x
+  /// the run's brightest min(R, G). A light curb top next to a lit sidewalk, a white car body or
+  /// a sunlit pavement passes Table 3.2 but is bright on one side; a run touching the frame's
+  /// edge is judged by its other side only.
+  bool ridge_check = false;
+  double ridge_ratio = 0.75;  ///< side / run brightness; curb top 195 beside sidewalk 163 is 0.84
+  int ridge_side_px = 6;  ///< px beyond each end searched for the dark side (past anti-aliasing)
+  int ridge_max_run_px = 48;  ///< px, longest run kept: wider than a slanted edge line up close
+  /// With ridge_check, pixels are first marked where min(R, G) > ridge_threshold_scale x
+  /// low_max (after adaptation): the ridge test, relative to each run's own brightness, then
+  /// decides, so a marking in a building's shadow (165 on asphalt 56 in urban_grid_traffic)
+  /// survives beside sunlit ones (245 on 89) in the same frame, where one global level cannot
+  /// serve both. 1 keeps Table 3.2's threshold.
+  double ridge_threshold_scale = 0.6;
+  /// Each run is first cut to its pixels at least this x its brightest: a marking (245) touching
+  /// a lighter gutter (124) or curb top (195) is split from them before the side test.
+  double ridge_core_ratio = 0.85;
 };
 
 /// Binary marking mask (CV_8UC1, 0 or 255) of a BGR image (CV_8UC3), same size.
@@ -70,7 +90,21 @@ struct MhtParams {
   /// every row along its segments, evaluated at the polyline's vertex rows (ours; Section 6's
   /// "combination of line segments detected at each image partition", smoothed).
   bool fit_polynomial = false;
+  /// Extend each polyline from its end vertices, along its end segments, to the ROI's bottom and
+  /// top rows (stopping at the frame's sides) (ours). A far partition where a slanted line
+  /// crosses only a few rows gathers too few votes for a candidate, so the joined pieces stop
+  /// short of where the boundary is still visible; TuSimple and CULane score the missing rows.
+  bool extend_polylines = false;
+  /// deg, candidates within this of horizontal in the image are dropped before grouping (ours;
+  /// 0 keeps all, the thesis). A forward camera sees lane boundaries slanted; near-horizontal
+  /// lines are stop lines, kerbs and building bases across the far ROI.
+  double min_slant_deg = 0.0;
 };
+
+/// The thesis' MHT with this project's options on (all ours, each documented at its field):
+/// the adaptive remap, the ridge check, quadratic polylines, and up to 4 lanes (TuSimple's
+/// most). The harness runs it beside the thesis' defaults as "mht_robust".
+MhtParams robustMhtParams();
 
 /// Classical Hough over the whole ROI (Section 3.2.2).
 struct ClassicalHoughParams {

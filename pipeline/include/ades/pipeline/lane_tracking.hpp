@@ -37,6 +37,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "ades/pipeline/frame.hpp"
+#include "ades/pipeline/lane_detection.hpp"
 #include "ades/pipeline/polar_line.hpp"
 
 namespace ades::pipeline {
@@ -109,6 +111,9 @@ struct TrackedLane {
   int age = 0;                      ///< frames since birth, the birth frame is 1
   int misses = 0;                   ///< consecutive frames without an associated detection
   bool updated_this_frame = false;  ///< a detection was associated this frame
+  /// Index into this frame's detections of the one associated (or that founded the track);
+  /// -1 when the track coasts on its prediction.
+  int detection = -1;
 };
 
 /// Association and track management shared by all trackers (values ours: the thesis runs its
@@ -174,6 +179,18 @@ std::unique_ptr<LaneTracker> makeKalmanTracker(const KalmanTrackerParams& p = {}
 /// Detections passed through unchanged with ids by association; a missed track holds its last
 /// detection until it dies.
 std::unique_ptr<LaneTracker> makeNoTracker(const TrackManagementParams& p = {});
+
+/// Curve-aware output of a tracker (ours, image px, near to far, one per track in `tracks`
+/// order). A track updated this frame takes its detection's polyline (`detections.polylines`,
+/// the LaneResult whose `lanes` were passed to update()) shifted along each row by the
+/// smoothing: x_tracked_line(v) - x_detected_line(v). So the detector's bends survive and the
+/// tracker's correction of the straight part applies. A coasting track, or a detection without
+/// a polyline, gives its line clipped to the ROI (linePolyline()). Empty polylines (a line
+/// outside the ROI) are kept, so indices match `tracks`.
+std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<TrackedLane>& tracks,
+                                                           const LaneResult& detections,
+                                                           cv::Size frame,
+                                                           int roi_rows = kLaneRoiRows);
 
 /// Frame-to-frame jitter of one lane's sequence: mean over consecutive pairs of the
 /// polarDelta() components.
