@@ -49,6 +49,56 @@ double lateralErrorAt(const LanePolyline& gt, const LanePolyline& pred, double v
   return (laneXAtRow(pred, v) - laneXAtRow(gt, v)) / px_per_m;  // NaN propagates
 }
 
+double lateralErrorMetres(const LanePolyline& gt, const LanePolyline& pred, double distance_m,
+                          const sim::PinholeCamera& camera, double ground_z) {
+  CV_Assert(distance_m > 0);
+  const Eigen::Vector3d cam = camera.position();
+  Eigen::Vector3d fwd = camera.pixelRay({camera.cx(), camera.cy()});
+  fwd.z() = 0;
+  if (fwd.norm() < 1e-9) return NAN;
+  fwd.normalize();
+  const Eigen::Vector3d right = fwd.cross(Eigen::Vector3d::UnitZ());
+  auto ground = [&](const cv::Point2d& q) { return camera.pixelToGround({q.x, q.y}, ground_z); };
+  auto ahead = [&](const Eigen::Vector3d& w) { return (w - cam).dot(fwd); };
+  for (size_t i = 0; i + 1 < gt.size(); ++i) {
+    const auto a = ground(gt[i]), b = ground(gt[i + 1]);
+    if (!a || !b) continue;
+    const double fa = ahead(*a), fb = ahead(*b);
+    if ((fa - distance_m) * (fb - distance_m) > 0 || fa == fb) continue;
+    // Between two dense vertices the image segment is straight; interpolate on the ground.
+    const double t = (distance_m - fa) / (fb - fa);
+    const auto at = camera.project(*a + t * (*b - *a));
+    if (!at) return NAN;
+    const double v = at->y();
+    const double u_pred = laneXAtRow(pred, v);
+    if (!std::isfinite(u_pred)) return NAN;
+    const auto p = ground({u_pred, v});
+    if (!p) return NAN;
+    return (*p - (*a + t * (*b - *a))).dot(right);
+  }
+  return NAN;
+}
+
+AbsErrorSummary summarizeAbsErrors(std::vector<double> values) {
+  AbsErrorSummary out;
+  for (double& v : values) v = std::abs(v);
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
+      values.end());
+  out.n = static_cast<long>(values.size());
+  if (values.empty()) return out;
+  std::sort(values.begin(), values.end());
+  auto quantile = [&](double q) {
+    const double pos = q * (values.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(pos));
+    const size_t hi = std::min(values.size() - 1, lo + 1);
+    return values[lo] + (pos - lo) * (values[hi] - values[lo]);
+  };
+  out.median = quantile(0.5);
+  out.p95 = quantile(0.95);
+  return out;
+}
+
 std::vector<TusimpleLane> tusimpleLanes(const std::vector<LanePolyline>& lanes,
                                         const std::vector<int>& h_samples, int width) {
   std::vector<TusimpleLane> out;

@@ -165,6 +165,16 @@ nlohmann::json tusimpleJson(const ground_truth::TusimpleTotals& t) {
   return {{"accuracy", rate(t.accuracy())}, {"fp", rate(t.fp())}, {"fn", rate(t.fn())}};
 }
 
+constexpr const char* kTrackedMethod = "mht_robust_hmm";
+
+nlohmann::json lateralJson(const LaneMethodTotals& t) {
+  auto one = [](const std::vector<double>& v) {
+    const ground_truth::AbsErrorSummary s = ground_truth::summarizeAbsErrors(v);
+    return nlohmann::json{{"median", rate(s.median)}, {"p95", rate(s.p95)}, {"n", s.n}};
+  };
+  return {{"10m", one(t.lateral_10m)}, {"20m", one(t.lateral_20m)}};
+}
+
 nlohmann::json culaneJson(const ground_truth::CulaneTotals& t) {
   return {{"precision", rate(t.precision())}, {"recall", rate(t.recall())}, {"f1", rate(t.f1())}};
 }
@@ -349,16 +359,20 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
     const LaneMethodTotals t = it == res.lane_methods.end() ? LaneMethodTotals{} : it->second;
     methods[name] = {{"thesis", laneJson(t.thesis)},
                      {"tusimple", tusimpleJson(t.tusimple)},
-                     {"culane", culaneJson(t.culane)}};
+                     {"culane", culaneJson(t.culane)},
+                     {"lateral_error_m", lateralJson(t)}};
   }
-  const auto hmm = res.lane_methods.find("mht_hmm");
+  // The tracked output ADES ships: the MHT with this project's options, then the HMM.
+  const auto hmm = res.lane_methods.find(kTrackedMethod);
   const LaneMethodTotals tracked = hmm == res.lane_methods.end() ? LaneMethodTotals{} : hmm->second;
   m["lanes"] = {
       {"mht", laneJson(res.mht)},
       {"classical", laneJson(res.classical)},
+      {"tracked_method", kTrackedMethod},
       {"tracked", laneJson(tracked.thesis)},
       {"tusimple", tusimpleJson(tracked.tusimple)},
       {"culane", culaneJson(tracked.culane)},
+      {"lateral_error_m", lateralJson(tracked)},
       {"jitter",
        {{"hmm",
          {{"r_px", rate(res.jitter_hmm.drPx())}, {"theta_deg", rate(res.jitter_hmm.dthetaDeg())}}},
@@ -513,7 +527,8 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     t = Clock::now();
     const pipeline::LaneResult rr = mht_robust->detect(frame);
     times["lanes_mht_robust"].push_back(msSince(t));
-    const std::vector<pipeline::TrackedLane> tracked_robust = robust_tracker->update(rr.lanes);
+    const std::vector<pipeline::TrackedLane> tracked_robust =
+        pipeline::reportedTracks(robust_tracker->update(rr.lanes));
     t = Clock::now();
     const pipeline::LaneResult rc = classical->detect(frame);
     times["lanes_classical"].push_back(msSince(t));
@@ -556,6 +571,7 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     {
       const std::vector<ground_truth::LanePolyline> gt_lanes =
           ground_truth::lanesFromGroundTruth(gt);
+      const double ground_z = camera.position().z() - camera.params().mount_height_m;
       const auto gt_x = ground_truth::tusimpleLanes(gt_lanes, h_samples, frame_size.width);
       std::vector<pipeline::PolarLine> hmm_lines;
       for (const auto& tl : tracked) hmm_lines.push_back(tl.line);
@@ -574,7 +590,16 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
             pred.end());
         const auto pred_x = ground_truth::tusimpleLanes(pred, h_samples, frame_size.width);
         m.tusimple.add(ground_truth::scoreTusimple(pred_x, gt_x, h_samples, frame_size.width));
-        m.culane.add(ground_truth::scoreCulane(pred, gt_lanes, frame_size));
+        const auto cu = ground_truth::scoreCulane(pred, gt_lanes, frame_size);
+        m.culane.add(cu);
+        // Lateral error of the ego lane's boundaries, on the pairs CULane matched.
+        for (const auto& [gi, pi] : cu.matches) {
+          if (!gt[gi].bounds_ego) continue;
+          m.lateral_10m.push_back(
+              ground_truth::lateralErrorMetres(gt_lanes[gi], pred[pi], 10.0, camera, ground_z));
+          m.lateral_20m.push_back(
+              ground_truth::lateralErrorMetres(gt_lanes[gi], pred[pi], 20.0, camera, ground_z));
+        }
         if (opt.write_outputs)
           tusimple_lines[name] << ground_truth::tusimpleJsonLine(pred_x, h_samples, raw_file, ms)
                                << '\n';

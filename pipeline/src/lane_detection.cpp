@@ -205,9 +205,24 @@ class MhtDetector final : public LaneDetector {
     if (p_.min_slant_deg > 0) dropFlatCandidates(res.candidates);
     cols_ = bgr.cols;
     rows_ = bgr.rows;
-    res.lanes = groupLinesImpl(res.candidates, p_.group_theta_deg, p_.group_r_px,
-                               p_.min_cluster_intensity, p_.max_lanes, &lane_of_);
+    const bool by_rows = p_.min_lane_rows > 0;
+    res.lanes =
+        groupLinesImpl(res.candidates, p_.group_theta_deg, p_.group_r_px, p_.min_cluster_intensity,
+                       by_rows ? static_cast<int>(res.candidates.size()) : p_.max_lanes, &lane_of_);
     buildPolylines(res, global);
+    if (by_rows) {
+      size_t out = 0;
+      for (size_t i = 0; i < res.lanes.size() && static_cast<int>(out) < p_.max_lanes; ++i) {
+        if (spans_[i] < p_.min_lane_rows) continue;
+        if (out != i) {
+          res.lanes[out] = res.lanes[i];
+          res.polylines[out] = std::move(res.polylines[i]);
+        }
+        ++out;
+      }
+      res.lanes.resize(out);
+      res.polylines.resize(out);
+    }
     return res;
   }
 
@@ -217,6 +232,7 @@ class MhtDetector final : public LaneDetector {
   /// Each lane's member candidates, clipped to the cells they came from, joined near to far.
   void buildPolylines(LaneResult& res, const PolarFrame& global) {
     res.polylines.assign(res.lanes.size(), {});
+    spans_.assign(res.lanes.size(), 0.0);
     for (size_t lane = 0; lane < res.lanes.size(); ++lane) {
       pieces_.clear();
       Piece piece;
@@ -227,6 +243,7 @@ class MhtDetector final : public LaneDetector {
       }
       std::vector<cv::Point2d>& poly = res.polylines[lane];
       poly = joinPieces(pieces_);
+      spans_[lane] = poly.size() >= 2 ? poly.front().y - poly.back().y : 0.0;
       if (p_.fit_polynomial) fitQuadratic(pieces_, poly);
       if (p_.extend_polylines) extendPolyline(poly, cols_, rows_ - p_.roi_rows - 0.5, rows_ - 0.5);
     }
@@ -237,7 +254,7 @@ class MhtDetector final : public LaneDetector {
     size_t out = 0;
     for (size_t i = 0; i < cands.size(); ++i) {
       // Direction (-sin, cos) of a Y-up line: its angle to the horizontal is |90 - theta|.
-      const double slant = 90.0 - std::abs(90.0 - normalizeLine(cands[i]).theta_deg);
+      const double slant = std::abs(90.0 - normalizeLine(cands[i]).theta_deg);
       if (slant < p_.min_slant_deg) continue;
       cands[out] = cands[i];
       cells_[out] = cells_[i];
@@ -249,6 +266,7 @@ class MhtDetector final : public LaneDetector {
 
   MhtParams p_;
   int cols_ = 0, rows_ = 0;
+  std::vector<double> spans_;  // per lane, rows covered by its pieces, px
   cv::Mat binary_;
   HoughAccumulator hough_;
   std::vector<Cell> cells_;  // per candidate, the partition it came from
@@ -498,6 +516,9 @@ MhtParams robustMhtParams() {
   p.fit_polynomial = true;
   p.extend_polylines = true;
   p.min_slant_deg = 8.0;
+  p.min_lane_rows = 20.0;
+  p.min_partition_votes = 0.3;
+  p.min_cluster_intensity = 40.0;
   p.max_lanes = 4;
   return p;
 }

@@ -446,6 +446,7 @@ class ManagedTracker final : public LaneTracker {
       t.lane.line = t.filter->line();
       t.lane.updated_this_frame = true;
       t.lane.detection = pr.det;
+      ++t.lane.hits;
     }
     for (auto& t : tracks_) {
       ++t.lane.age;
@@ -464,6 +465,7 @@ class ManagedTracker final : public LaneTracker {
       t.lane.misses = 0;
       t.lane.updated_this_frame = true;
       t.lane.detection = static_cast<int>(di);
+      t.lane.hits = 1;
       tracks_.push_back(std::move(t));
     }
     std::vector<TrackedLane> out;
@@ -515,6 +517,15 @@ std::unique_ptr<LaneTracker> makeKalmanTracker(const KalmanTrackerParams& p) {
 std::unique_ptr<LaneTracker> makeNoTracker(const TrackManagementParams& p) {
   return std::make_unique<ManagedTracker>(
       "none", p, [](const PolarLine& d) { return std::make_unique<PassThroughFilter>(d); });
+}
+
+std::vector<TrackedLane> reportedTracks(const std::vector<TrackedLane>& tracks,
+                                        const TrackReportParams& p) {
+  CV_Assert(p.min_hits >= 1 && p.max_misses >= 0);
+  std::vector<TrackedLane> out;
+  for (const TrackedLane& t : tracks)
+    if (t.hits >= p.min_hits && t.misses <= p.max_misses) out.push_back(t);
+  return out;
 }
 
 std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<TrackedLane>& tracks,

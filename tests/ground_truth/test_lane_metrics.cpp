@@ -344,6 +344,44 @@ TEST(LaneMetrics, LateralError) {
   EXPECT_TRUE(std::isnan(lateralErrorAt(gt, pred, 150, 20.0)));
 }
 
+/// Image polyline of the ground line y = y_m (z = 0) from x = 4 m to x = x_far_m, camera at
+/// the origin looking along +x, 1.25 m up, pitched 3 deg (the default mount).
+LanePolyline groundLine(const sim::PinholeCamera& cam, double y_m, double x_far_m = 60.0) {
+  LanePolyline out;
+  for (double x = 4.0; x <= x_far_m; x += 0.5) {
+    const auto uv = cam.project({x, y_m, 0.0});
+    if (uv) out.push_back({uv->x(), uv->y()});
+  }
+  return out;
+}
+
+TEST(LaneMetrics, LateralErrorMetresOnTheGroundPlane) {
+  sim::PinholeCamera cam;
+  cam.setPose({0, 0, 1.25}, 0.0, 3.0 * M_PI / 180.0);
+  // Ground truth 1.75 m to the right, prediction 0.10 m further right: +0.10 m at any distance
+  // (a pixel offset would shrink with distance; metres must not).
+  const LanePolyline gt = groundLine(cam, -1.75), pred = groundLine(cam, -1.85);
+  EXPECT_NEAR(lateralErrorMetres(gt, pred, 10.0, cam, 0.0), 0.10, 1e-3);
+  EXPECT_NEAR(lateralErrorMetres(gt, pred, 20.0, cam, 0.0), 0.10, 1e-3);
+  EXPECT_NEAR(lateralErrorMetres(pred, gt, 20.0, cam, 0.0), -0.10, 1e-3);
+  // A left boundary predicted 0.3 m too far left: -0.3 m.
+  EXPECT_NEAR(lateralErrorMetres(groundLine(cam, 1.75), groundLine(cam, 2.05), 10.0, cam, 0.0),
+              -0.30, 1e-3);
+  // The ground truth ends at 15 m: nothing at 20 m. A prediction that stops at 8 m: nothing at 10.
+  EXPECT_TRUE(std::isnan(lateralErrorMetres(groundLine(cam, -1.75, 15.0), pred, 20.0, cam, 0.0)));
+  EXPECT_TRUE(std::isnan(lateralErrorMetres(gt, groundLine(cam, -1.85, 8.0), 10.0, cam, 0.0)));
+}
+
+TEST(LaneMetrics, AbsErrorSummary) {
+  const AbsErrorSummary s = summarizeAbsErrors({-3.0, 1.0, 2.0, NAN});
+  EXPECT_EQ(s.n, 3);
+  EXPECT_DOUBLE_EQ(s.median, 2.0);
+  EXPECT_DOUBLE_EQ(s.p95, 2.9);  // 2 + 0.9 x (3 - 2)
+  const AbsErrorSummary e = summarizeAbsErrors({});
+  EXPECT_EQ(e.n, 0);
+  EXPECT_TRUE(std::isnan(e.median) && std::isnan(e.p95));
+}
+
 TEST(LaneMetrics, GroundTruthPolylines) {
   LaneBoundaryGt g;
   g.image_polyline = {{100, 287}, {110, 200}};

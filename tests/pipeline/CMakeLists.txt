@@ -12,3 +12,4 @@ ades_add_test(test_sign_classification
   LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_lane_tracking SOURCES test_lane_tracking.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_lane_peers SOURCES test_lane_peers.cpp LIBS ades::pipeline opencv_imgproc)
+ades_add_test(test_lane_robust SOURCES test_lane_robust.cpp LIBS ades::pipeline opencv_imgproc)

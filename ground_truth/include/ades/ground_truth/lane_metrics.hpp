@@ -66,6 +66,24 @@ double laneXAtRow(const LanePolyline& lane, double v);
 /// for distance d). NaN when either lane does not span the row.
 double lateralErrorAt(const LanePolyline& gt, const LanePolyline& pred, double v, double px_per_m);
 
+/// Signed lateral error in metres of a predicted lane against a ground-truth lane at a forward
+/// distance (issue 6): on the flat road plane z = ground_z seen through the camera, the point of
+/// the ground-truth polyline whose distance ahead of the camera (along its horizontal viewing
+/// direction) is distance_m fixes an image row; the prediction's column on that row is
+/// back-projected too, and the error is the offset between the two ground points along the
+/// camera's horizontal right axis (positive: prediction to the right). NaN when the
+/// ground-truth lane does not reach that distance or the prediction does not span the row.
+double lateralErrorMetres(const LanePolyline& gt, const LanePolyline& pred, double distance_m,
+                          const sim::PinholeCamera& camera, double ground_z);
+
+/// Median and 95th percentile (linear interpolation) of |values|; NaN when empty.
+struct AbsErrorSummary {
+  double median = NAN;
+  double p95 = NAN;
+  long n = 0;
+};
+AbsErrorSummary summarizeAbsErrors(std::vector<double> values);
+
 // ---------------------------------------------------------------------------------------------
 // TuSimple (evaluate/lane.py, LaneEval)
 

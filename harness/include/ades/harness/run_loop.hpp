@@ -39,6 +39,9 @@ struct LaneMethodTotals {
   ground_truth::LaneScoreTotals thesis;
   ground_truth::TusimpleTotals tusimple;
   ground_truth::CulaneTotals culane;
+  /// m, signed lateral error of each CULane-matched ego-lane boundary at 10 m / 20 m ahead
+  /// (NaN where the lane does not reach that far)
+  std::vector<double> lateral_10m, lateral_20m;
 };
 
 /// Frame-to-frame change of tracked lines: the mean over consecutive frames of one track.

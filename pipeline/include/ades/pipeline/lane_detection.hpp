@@ -99,6 +99,11 @@ struct MhtParams {
   /// 0 keeps all, the thesis). A forward camera sees lane boundaries slanted; near-horizontal
   /// lines are stop lines, kerbs and building bases across the far ROI.
   double min_slant_deg = 0.0;
+  /// px, a lane whose joined pieces span fewer image rows is dropped before the max_lanes most
+  /// intense are kept (ours; 0 keeps all, the thesis). Ground truth counts a boundary from 20
+  /// visible rows (LaneGtParams::min_visible_rows); shorter clusters are posts, shadows and
+  /// vehicle edges.
+  double min_lane_rows = 0.0;
 };
 
 /// The thesis' MHT with this project's options on (all ours, each documented at its field):

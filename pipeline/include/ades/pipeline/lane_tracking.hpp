@@ -110,6 +110,7 @@ struct TrackedLane {
                                     ///< intensity is that of the last associated detection
   int age = 0;                      ///< frames since birth, the birth frame is 1
   int misses = 0;                   ///< consecutive frames without an associated detection
+  int hits = 0;                     ///< frames with an associated detection, the birth included
   bool updated_this_frame = false;  ///< a detection was associated this frame
   /// Index into this frame's detections of the one associated (or that founded the track);
   /// -1 when the track coasts on its prediction.
@@ -179,6 +180,17 @@ std::unique_ptr<LaneTracker> makeKalmanTracker(const KalmanTrackerParams& p = {}
 /// Detections passed through unchanged with ids by association; a missed track holds its last
 /// detection until it dies.
 std::unique_ptr<LaneTracker> makeNoTracker(const TrackManagementParams& p = {});
+
+/// Which live tracks a consumer should show (ours; the thesis reports every lane it tracks):
+/// those with at least min_hits associated detections and at most max_misses consecutive
+/// misses. A single spurious detection founds a track that lives max_misses frames; requiring a
+/// second hit keeps it out, while a confirmed lane still coasts through a short gap.
+struct TrackReportParams {
+  int min_hits = 2;    ///< detections, the birth included
+  int max_misses = 2;  ///< frames
+};
+std::vector<TrackedLane> reportedTracks(const std::vector<TrackedLane>& tracks,
+                                        const TrackReportParams& p = {});
 
 /// Curve-aware output of a tracker (ours, image px, near to far, one per track in `tracks`
 /// order). A track updated this frame takes its detection's polyline (`detections.polylines`,
