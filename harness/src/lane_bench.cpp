@@ -23,6 +23,9 @@ struct Method {
 };
 constexpr Method kMethods[] = {{"mht", "lanes_mht"},
                                {"mht_hmm", "lanes_mht"},  // + lanes_tracking, added below
+                               {"mht_adaptive", "lanes_mht_adaptive"},
+                               {"mht_robust", "lanes_mht_robust"},
+                               {"mht_robust_hmm", "lanes_mht_robust"},  // + its tracking
                                {"classical", "lanes_classical"},
                                {"houghp", "lanes_houghp"},
                                {"udacity", "lanes_udacity"}};
@@ -30,6 +33,11 @@ constexpr Method kMethods[] = {{"mht", "lanes_mht"},
 double stageMs(const RunResult& r, const char* stage) {
   const auto it = r.timing.find(stage);
   return it == r.timing.end() ? NAN : it->second.median_ms;
+}
+
+nlohmann::json lateral(const std::vector<double>& v) {
+  const ground_truth::AbsErrorSummary s = ground_truth::summarizeAbsErrors(v);
+  return {{"median", num(s.median)}, {"p95", num(s.p95)}, {"n", s.n}};
 }
 
 }  // namespace
@@ -63,6 +71,7 @@ void runLaneBench(const LaneBenchOptions& opt, std::ostream& os) {
       const LaneMethodTotals& t = it->second;
       double ms = stageMs(r, m.stage);
       if (std::string(m.name) == "mht_hmm") ms += stageMs(r, "lanes_tracking");
+      if (std::string(m.name) == "mht_robust_hmm") ms += stageMs(r, "lanes_tracking_robust");
       md << "| " << sc.name << " | " << m.name << " | " << fixed(t.thesis.f1(), 3) << " | "
          << fixed(t.tusimple.accuracy(), 3) << " | " << fixed(t.tusimple.fp(), 3) << " | "
          << fixed(t.tusimple.fn(), 3) << " | " << fixed(t.culane.f1(), 3) << " | " << fixed(ms, 3)
@@ -71,19 +80,21 @@ void runLaneBench(const LaneBenchOptions& opt, std::ostream& os) {
           << fixed(t.tusimple.accuracy(), 4) << ',' << fixed(t.tusimple.fp(), 4) << ','
           << fixed(t.tusimple.fn(), 4) << ',' << fixed(t.culane.f1(), 4) << ',' << fixed(ms, 4)
           << '\n';
-      j.push_back({{"scenario", sc.name},
-                   {"method", m.name},
-                   {"frames", r.frames},
-                   {"thesis_f1", num(t.thesis.f1())},
-                   {"tusimple",
-                    {{"accuracy", num(t.tusimple.accuracy())},
-                     {"fp", num(t.tusimple.fp())},
-                     {"fn", num(t.tusimple.fn())}}},
-                   {"culane",
-                    {{"precision", num(t.culane.precision())},
-                     {"recall", num(t.culane.recall())},
-                     {"f1", num(t.culane.f1())}}},
-                   {"ms_median", num(ms)}});
+      j.push_back(
+          {{"scenario", sc.name},
+           {"method", m.name},
+           {"frames", r.frames},
+           {"thesis_f1", num(t.thesis.f1())},
+           {"tusimple",
+            {{"accuracy", num(t.tusimple.accuracy())},
+             {"fp", num(t.tusimple.fp())},
+             {"fn", num(t.tusimple.fn())}}},
+           {"culane",
+            {{"precision", num(t.culane.precision())},
+             {"recall", num(t.culane.recall())},
+             {"f1", num(t.culane.f1())}}},
+           {"lateral_error_m", {{"10m", lateral(t.lateral_10m)}, {"20m", lateral(t.lateral_20m)}}},
+           {"ms_median", num(ms)}});
     }
   }
   const fs::path dir(opt.out_dir);

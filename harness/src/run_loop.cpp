@@ -333,7 +333,9 @@ const char* const kStages[] = {"sim",
                                "effects",
                                "ground_truth",
                                "lanes_mht",
+                               "lanes_mht_adaptive",
                                "lanes_mht_robust",
+                               "lanes_tracking_robust",
                                "lanes_classical",
                                "lanes_houghp",
                                "lanes_udacity",
@@ -353,8 +355,8 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
   m["ended_early"] = res.ended_early;
   m["seed"] = sc.seed;
   nlohmann::json methods = nlohmann::json::object();
-  for (const char* name :
-       {"mht", "classical", "houghp", "udacity", "mht_hmm", "mht_robust", "mht_robust_hmm"}) {
+  for (const char* name : {"mht", "classical", "houghp", "udacity", "mht_hmm", "mht_adaptive",
+                           "mht_robust", "mht_robust_hmm"}) {
     const auto it = res.lane_methods.find(name);
     const LaneMethodTotals t = it == res.lane_methods.end() ? LaneMethodTotals{} : it->second;
     methods[name] = {{"thesis", laneJson(t.thesis)},
@@ -438,6 +440,9 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   const sim::RoadNetwork& net = world.network();
   const sim::PinholeCamera& camera = world.camera();
   auto mht = pipeline::makeMhtDetector();
+  pipeline::MhtParams adaptive_params;
+  adaptive_params.remap.adaptive = true;
+  auto mht_adaptive = pipeline::makeMhtDetector(adaptive_params);
   auto mht_robust = pipeline::makeMhtDetector(pipeline::robustMhtParams());
   auto robust_tracker = pipeline::makeHmmTracker();
   auto classical = pipeline::makeClassicalDetector();
@@ -525,10 +530,15 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     const pipeline::LaneResult rm = mht->detect(frame);
     times["lanes_mht"].push_back(msSince(t));
     t = Clock::now();
+    const pipeline::LaneResult ra = mht_adaptive->detect(frame);
+    times["lanes_mht_adaptive"].push_back(msSince(t));
+    t = Clock::now();
     const pipeline::LaneResult rr = mht_robust->detect(frame);
     times["lanes_mht_robust"].push_back(msSince(t));
+    t = Clock::now();
     const std::vector<pipeline::TrackedLane> tracked_robust =
         pipeline::reportedTracks(robust_tracker->update(rr.lanes));
+    times["lanes_tracking_robust"].push_back(msSince(t));
     t = Clock::now();
     const pipeline::LaneResult rc = classical->detect(frame);
     times["lanes_classical"].push_back(msSince(t));
@@ -612,10 +622,11 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
             times["lanes_mht"].back() + times["lanes_tracking"].back());
       std::vector<pipeline::PolarLine> robust_lines;
       for (const auto& tl : tracked_robust) robust_lines.push_back(tl.line);
+      score("mht_adaptive", ra.lanes, ra.polylines, times["lanes_mht_adaptive"].back());
       score("mht_robust", rr.lanes, rr.polylines, times["lanes_mht_robust"].back());
       score("mht_robust_hmm", robust_lines,
             pipeline::trackedLanePolylines(tracked_robust, rr, frame_size),
-            times["lanes_mht_robust"].back());
+            times["lanes_mht_robust"].back() + times["lanes_tracking_robust"].back());
     }
     times["lanes_metrics"].push_back(msSince(t));
     t = Clock::now();
@@ -780,8 +791,8 @@ void printSummary(const RunResult& r, std::ostream& os) {
        << std::left << std::setw(12) << "lane method" << std::right << std::setw(11) << "thesis f1"
        << std::setw(14) << "tusimple acc" << std::setw(11) << "culane f1"
        << "\n";
-    for (const char* name :
-         {"mht", "mht_hmm", "mht_robust", "mht_robust_hmm", "classical", "houghp", "udacity"}) {
+    for (const char* name : {"mht", "mht_hmm", "mht_adaptive", "mht_robust", "mht_robust_hmm",
+                             "classical", "houghp", "udacity"}) {
       const auto it = r.lane_methods.find(name);
       if (it == r.lane_methods.end()) continue;
       os << std::left << std::setw(12) << name << std::right << std::setw(11)

@@ -99,6 +99,37 @@ TEST(Cli, ShortRunWritesCompleteOutputs) {
   }
   EXPECT_EQ(gt_lines, 40);
   EXPECT_TRUE(saw_sign);
+  // TuSimple label and submission lines: one per frame, the label with straight_day's three
+  // boundaries, every lane as long as h_samples (29 rows at 288 px).
+  for (const char* key : {"gt", "mht", "mht_hmm", "mht_robust_hmm", "houghp", "udacity"}) {
+    std::ifstream ts(out / (std::string("tusimple_") + key + ".jsonl"));
+    int n = 0;
+    while (std::getline(ts, line)) {
+      const auto j = nlohmann::json::parse(line);
+      EXPECT_EQ(j["h_samples"].size(), 29u) << key;
+      for (const auto& lane : j["lanes"]) EXPECT_EQ(lane.size(), 29u) << key;
+      if (std::string(key) == "gt") {
+        EXPECT_EQ(j["lanes"].size(), 3u);
+        EXPECT_FALSE(j.contains("run_time"));
+      } else {
+        EXPECT_TRUE(j["run_time"].is_number()) << key;
+      }
+      ++n;
+    }
+    EXPECT_EQ(n, 40) << key;
+  }
+  EXPECT_EQ(m["lanes"]["tracked_method"], "mht_robust_hmm");
+  for (const char* k : {"accuracy", "fp", "fn"}) EXPECT_TRUE(m["lanes"]["tusimple"][k].is_number());
+  for (const char* k : {"precision", "recall", "f1"})
+    EXPECT_TRUE(m["lanes"]["culane"][k].is_number());
+  for (const char* d : {"10m", "20m"}) {
+    // Straight, clear road: the ego boundaries are found and placed within centimetres.
+    EXPECT_GT(m["lanes"]["lateral_error_m"][d]["n"].get<int>(), 40) << d;
+    EXPECT_LT(m["lanes"]["lateral_error_m"][d]["median"].get<double>(), 0.10) << d;
+    EXPECT_LE(m["lanes"]["lateral_error_m"][d]["median"].get<double>(),
+              m["lanes"]["lateral_error_m"][d]["p95"].get<double>())
+        << d;
+  }
   EXPECT_TRUE(m["timing_ms"]["sign_detection"].contains("median"));
   for (const char* det : {"signs", "signs_peer"}) {
     for (const char* shape : {"circle", "triangle"})

@@ -1,7 +1,7 @@
 #pragma once
 /// `ades detect`: the pipeline on real footage (an image, a folder of images or a video) at
-/// any resolution, writing signs.json and summary.json; optionally evaluated against
-/// GTSDB-style ground truth.
+/// any resolution, writing signs.json, lanes.tusimple.jsonl and summary.json; optionally
+/// evaluated against GTSDB-style sign ground truth and TuSimple-style lane labels.
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +25,9 @@ struct DetectOptions {
   /// Sign classification model (`ades train`) for the detections (GA or peer); empty: none.
   /// With --gt, the German classes that exist in the Turkish catalog are scored.
   std::string model_path;
+  /// TuSimple label JSON lines (one {"lanes", "h_samples", "raw_file"} per line) to score the
+  /// lanes against, matched by raw_file's file name; empty: none.
+  std::string lane_gt_file;
   bool progress = true;  ///< progress lines on stderr
 };
 
