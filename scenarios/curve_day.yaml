@@ -36,3 +36,8 @@ expect:
   # GA sign detector (ades run, signs.*): guards 10% under 0.981 / 0.954.
   signs.circle.tpr: {min: 0.88}
   signs.triangle.tpr: {min: 0.86}
+  # Tracked lanes (lanes.tracked_method: the MHT with the issue-6 options, then the HMM), by
+  # TuSimple and CULane rules: measured 0.829 / 0.531, lateral error at 20 m median 0.018 m.
+  lanes.tusimple.accuracy: {min: 0.78}
+  lanes.culane.f1: {min: 0.48}
+  lanes.lateral_error_m.20m.median: {max: 0.05}

@@ -9,9 +9,16 @@
 //                 bbox in input-image pixels; score = the radial symmetry score (4.1.3) divided
 //                 by its maximum (36 circle, 27 triangle), 0..1, null when the detector has
 //                 none (peer); track_id only for videos (null for independent images).
+//   lanes.tusimple.jsonl  one TuSimple JSON line per image or frame, input pixels:
+//                 {"lanes", "h_samples", "raw_file", "run_time"}; the frame is resized to
+//                 512x288, the robust MHT runs on it (videos: through the HMM tracker, the
+//                 reported tracks), and its polylines are scaled back. h_samples: every
+//                 round(10 H / 720) px from H - step up to the top of the lane ROI, the bottom
+//                 round(116 H / 288) rows. raw_file: the image's name, or "<video>#<frame>".
 //   summary.json  input, detector, counts, skipped files, timing, evaluation (with --gt;
 //                 with --model also classification of the matched signs whose GTSDB class
-//                 maps to the Turkish catalog, and classification_confusion_<shape>.csv).
+//                 maps to the Turkish catalog, and classification_confusion_<shape>.csv),
+//                 "lanes" (counts, timing, with --lane-gt the TuSimple / CULane evaluation).
 //   annotated/    with --annotate: <image stem>.png per image, or <video stem>.mp4.
 #include "ades/harness/detect.hpp"
 
@@ -43,9 +50,13 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "ades/ground_truth/lane_metrics.hpp"
 #include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
 #include "ades/harness/sign_training.hpp"
+#include "ades/pipeline/frame.hpp"
+#include "ades/pipeline/lane_detection.hpp"
+#include "ades/pipeline/lane_tracking.hpp"
 #include "ades/pipeline/sign_detection.hpp"
 #include "ades/pipeline/sign_peers.hpp"
 #include "ades/sim/sign_catalog.hpp"
@@ -438,6 +449,92 @@ cv::Mat readImage(const fs::path& p, std::string& reason) {
   }
 }
 
+// --- Lanes -----------------------------------------------------------------------------------
+
+using ground_truth::LanePolyline;
+using ground_truth::TusimpleLane;
+
+/// TuSimple rows of an input of this height: the lane ROI (the bottom 116 of 288 rows) and the
+/// 10-of-720 step, both scaled to the height.
+std::vector<int> laneHSamples(int height) {
+  const int roi = std::clamp(int(std::lround(double(pipeline::kLaneRoiRows) * height /
+                                             double(pipeline::kFrameHeight))),
+                             1, height);
+  return ground_truth::tusimpleHSamples(height, roi);
+}
+
+/// A polyline of the 512x288 frame in input pixels (pixel centres at integers in both).
+LanePolyline toInputPixels(const std::vector<cv::Point2d>& line, cv::Size input) {
+  const double sx = double(input.width) / pipeline::kFrameWidth;
+  const double sy = double(input.height) / pipeline::kFrameHeight;
+  LanePolyline out;
+  out.reserve(line.size());
+  for (const auto& p : line) out.emplace_back((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
+  return out;
+}
+
+/// A label lane as a polyline (its rows with a marking, bottom to top as ours run).
+LanePolyline labelPolyline(const TusimpleLane& xs, const std::vector<int>& h_samples) {
+  LanePolyline p;
+  for (size_t k = xs.size(); k-- > 0;)
+    if (xs[k] >= 0) p.emplace_back(double(xs[k]), double(h_samples[k]));
+  return p;
+}
+
+/// TuSimple labels by file name (raw_file without folders). Errors name file:line:field.
+std::map<std::string, ground_truth::TusimpleRecord> loadLaneLabels(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw DetectInputError(path + ": cannot open the lane label file");
+  std::map<std::string, ground_truth::TusimpleRecord> labels;
+  std::map<std::string, int> first_line;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(f, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    ground_truth::TusimpleRecord r;
+    try {
+      r = ground_truth::parseTusimpleJsonLine(line, path, line_no);
+    } catch (const std::exception& e) {
+      throw DetectInputError(e.what());
+    }
+    const std::string where = path + ":" + std::to_string(line_no) + ": field 'raw_file': ";
+    const std::string key = fs::path(r.raw_file).filename().string();
+    if (key.empty()) throw DetectInputError(where + "empty");
+    if (r.h_samples.empty()) throw DetectInputError(path + ":" + std::to_string(line_no) +
+                                                    ": field 'h_samples': empty");
+    const auto [it, fresh] = first_line.emplace(key, line_no);
+    if (!fresh)
+      throw DetectInputError(where + "'" + key + "' is labelled already on line " +
+                             std::to_string(it->second));
+    labels.emplace(key, std::move(r));
+  }
+  if (f.bad()) throw DetectInputError(path + ": read error");
+  return labels;
+}
+
+/// Lanes of one image or frame, input pixels.
+struct LaneFrame {
+  std::vector<LanePolyline> polylines;  ///< non-empty ones, input px, near to far
+  double ms = 0.0;                      ///< resize + detection (+ tracking)
+};
+
+void drawLanes(cv::Mat& img, const std::vector<LanePolyline>& lanes,
+               const ground_truth::TusimpleRecord* label) {
+  const int thick = std::max(1, int(std::lround(std::min(img.cols, img.rows) / 300.0)));
+  if (label)  // the labels as white dots on their rows
+    for (const auto& xs : label->lanes)
+      for (size_t k = 0; k < xs.size(); ++k)
+        if (xs[k] >= 0)
+          cv::circle(img, {xs[k], label->h_samples[k]}, thick + 1, {255, 255, 255}, cv::FILLED,
+                     cv::LINE_AA);
+  for (const auto& l : lanes) {
+    std::vector<cv::Point> pts;
+    for (const auto& p : l) pts.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
+    cv::polylines(img, pts, false, {255, 160, 0}, thick + 1, cv::LINE_AA);
+  }
+}
+
 }  // namespace
 
 int runDetect(const DetectOptions& opt) {
@@ -498,6 +595,10 @@ int runDetect(const DetectOptions& opt) {
         gt_by_stem[fs::path(name).stem().string()] = name;
   }
 
+  std::map<std::string, ground_truth::TusimpleRecord> lane_labels;
+  const bool evaluate_lanes = !opt.lane_gt_file.empty();
+  if (evaluate_lanes) lane_labels = loadLaneLabels(opt.lane_gt_file);
+
   cv::VideoCapture cap;
   long frames_expected = 0;
   double fps = 25.0;
@@ -524,6 +625,10 @@ int runDetect(const DetectOptions& opt) {
     detector = pipeline::makeGaSignDetector(pipeline::SignDetectorParams{}, opt.seed);
   else
     detector = pipeline::makePeerSignDetector();
+
+  const auto lane_detector = pipeline::makeMhtDetector(pipeline::robustMhtParams());
+  const auto lane_tracker = pipeline::makeHmmTracker();  // videos only
+  const cv::Size lane_frame(pipeline::kFrameWidth, pipeline::kFrameHeight);
 
   // --- Run. ------------------------------------------------------------------------------
   const fs::path out_dir(opt.out_dir);
@@ -555,7 +660,35 @@ int runDetect(const DetectOptions& opt) {
   fs::path video_tmp, video_final;
   cv::Size video_size;
   long read = 0;
+  std::vector<std::string> lane_lines;  // lanes.tusimple.jsonl
+  std::vector<double> lane_ms;
+  long lane_count = 0, frames_with_lanes = 0, frames_not_16_9 = 0;
+  ground_truth::TusimpleTotals tusimple_totals;
+  ground_truth::CulaneTotals culane_totals;
+  std::set<std::string> lane_labels_used;
   const auto t_start = Clock::now();
+
+  // The lanes of one image or frame: resized to the pipeline's frame, detected (and tracked
+  // for a video), scaled back.
+  auto detectLanes = [&](const cv::Mat& img) {
+    LaneFrame lf;
+    const auto t0 = Clock::now();
+    cv::Mat small;
+    cv::resize(img, small, lane_frame, 0, 0,
+               img.cols > lane_frame.width ? cv::INTER_AREA : cv::INTER_LINEAR);
+    const pipeline::LaneResult r = lane_detector->detect(small);
+    std::vector<std::vector<cv::Point2d>> lines;
+    if (is_video) {
+      const auto tracks = pipeline::reportedTracks(lane_tracker->update(r.lanes));
+      lines = pipeline::trackedLanePolylines(tracks, r, lane_frame);
+    } else {
+      lines = r.polylines;
+    }
+    for (const auto& l : lines)
+      if (l.size() >= 2) lf.polylines.push_back(toInputPixels(l, img.size()));
+    lf.ms = msSince(t0);
+    return lf;
+  };
 
   auto process = [&](const std::string& name, long frame, const cv::Mat& img, const fs::path& src) {
     if (!is_video) detector->reset();  // unrelated photos are not a sequence
@@ -583,6 +716,50 @@ int runDetect(const DetectOptions& opt) {
     }
     e["signs"] = signsJson(r.signs, is_video, model != nullptr);
     entries.push_back(e.dump());
+
+    LaneFrame lanes;
+    try {
+      lanes = detectLanes(img);
+    } catch (const std::exception& ex) {
+      progress.breakLine();
+      throw std::runtime_error("the lane detector failed on " + name +
+                               (frame >= 0 ? " frame " + std::to_string(frame) : "") + ": " +
+                               ex.what());
+    }
+    lane_ms.push_back(lanes.ms);
+    if (std::abs(double(img.cols) * pipeline::kFrameHeight -
+                 double(img.rows) * pipeline::kFrameWidth) >
+        0.01 * double(img.rows) * pipeline::kFrameWidth)
+      ++frames_not_16_9;
+    const std::vector<int> h_samples = laneHSamples(img.rows);
+    const std::vector<TusimpleLane> xs =
+        ground_truth::tusimpleLanes(lanes.polylines, h_samples, img.cols);
+    lane_count += long(xs.size());
+    frames_with_lanes += xs.empty() ? 0 : 1;
+    const std::string raw_file = frame >= 0 ? name + "#" + std::to_string(frame) : name;
+    lane_lines.push_back(ground_truth::tusimpleJsonLine(xs, h_samples, raw_file,
+                                                        std::round(lanes.ms * 1e3) / 1e3));
+    const ground_truth::TusimpleRecord* label = nullptr;
+    if (evaluate_lanes) {
+      const auto it = lane_labels.find(raw_file);
+      if (it != lane_labels.end()) {
+        label = &it->second;
+        lane_labels_used.insert(raw_file);
+        const std::vector<TusimpleLane> pred =
+            label->h_samples == h_samples
+                ? xs
+                : ground_truth::tusimpleLanes(lanes.polylines, label->h_samples, img.cols);
+        // Run time is not penalised: the score must not depend on the machine's load.
+        tusimple_totals.add(
+            ground_truth::scoreTusimple(pred, label->lanes, label->h_samples, img.cols));
+        std::vector<LanePolyline> gt_lines;
+        for (const auto& l : label->lanes) {
+          LanePolyline p = labelPolyline(l, label->h_samples);
+          if (p.size() >= 2) gt_lines.push_back(std::move(p));
+        }
+        culane_totals.add(ground_truth::scoreCulane(lanes.polylines, gt_lines, img.size()));
+      }
+    }
 
     const std::vector<GtBox>* boxes = nullptr;
     std::optional<ImageEval> ev;
@@ -614,7 +791,8 @@ int runDetect(const DetectOptions& opt) {
     }
 
     if (opt.annotate) {
-      const cv::Mat vis = annotate(img, r.signs, boxes, ev ? &*ev : nullptr, is_video);
+      cv::Mat vis = annotate(img, r.signs, boxes, ev ? &*ev : nullptr, is_video);
+      drawLanes(vis, lanes.polylines, label);
       fs::create_directories(ann_dir);
       if (!is_video) {
         const std::string stem = src.stem().string();
@@ -734,6 +912,59 @@ int runDetect(const DetectOptions& opt) {
       "radial symmetry score / maximum (36 circle, 27 triangle), 0..1; null when the detector "
       "has none";
 
+  // Lanes.
+  std::vector<std::string> lane_labels_missing;
+  {
+    Json lj;
+    lj["detector"] = "mht (robustMhtParams) on the frame resized to " +
+                     std::to_string(pipeline::kFrameWidth) + "x" +
+                     std::to_string(pipeline::kFrameHeight);
+    lj["tracker"] = is_video ? Json(lane_tracker->name()) : Json();
+    lj["file"] = "lanes.tusimple.jsonl";
+    lj["lanes"] = lane_count;
+    lj["frames_with_lanes"] = frames_with_lanes;
+    lj["lanes_per_frame"] = rate(ratio(lane_count, read));
+    lj["frames_not_16_9"] = frames_not_16_9;  // resized all the same, so stretched
+    const auto [lm, lp] = medianP95(lane_ms);
+    lj["ms_per_frame"] = {{"median", rate(lm)}, {"p95", rate(lp)}};
+    if (evaluate_lanes) {
+      // A labelled frame that was not read scores as one without lanes (TuSimple counts it).
+      for (const auto& [key, rec] : lane_labels)
+        if (!lane_labels_used.count(key)) {
+          lane_labels_missing.push_back(key);
+          tusimple_totals.add(
+              ground_truth::scoreTusimple({}, rec.lanes, rec.h_samples,
+                                      ground_truth::TusimpleParams::kTusimpleWidthPx));
+          long gt_n = 0;
+          for (const auto& l : rec.lanes) gt_n += labelPolyline(l, rec.h_samples).size() >= 2;
+          ground_truth::CulaneFrameScore none;
+          none.fn = int(gt_n);
+          culane_totals.add(none);
+        }
+      if (!lane_labels_missing.empty())
+        warn(opt.lane_gt_file + " labels " + std::to_string(lane_labels_missing.size()) +
+             " frame(s) that were not read (e.g. " + lane_labels_missing.front() +
+             "); they count as frames without lanes");
+      lj["evaluation"] = {
+          {"lane_gt_file", opt.lane_gt_file},
+          {"frames", tusimple_totals.frames},
+          {"frames_missing", lane_labels_missing.size()},
+          {"missing", lane_labels_missing},
+          {"tusimple",
+           {{"accuracy", rate(tusimple_totals.accuracy())},
+            {"fp", rate(tusimple_totals.fp())},
+            {"fn", rate(tusimple_totals.fn())}}},
+          {"culane",
+           {{"tp", culane_totals.tp},
+            {"fp", culane_totals.fp},
+            {"fn", culane_totals.fn},
+            {"precision", rate(culane_totals.precision())},
+            {"recall", rate(culane_totals.recall())},
+            {"f1", rate(culane_totals.f1())}}}};
+    }
+    sum["lanes"] = lj;
+  }
+
   std::vector<std::string> gt_not_read;
   if (evaluate) {
     for (const auto& [name, boxes] : gt)
@@ -784,6 +1015,11 @@ int runDetect(const DetectOptions& opt) {
             ground_truth::confusionCsv(cls.confusion(s), model->part(s).class_ids, keys));
   }
   writeFileAtomically(out_dir / "signs.json", joinArray(entries));
+  {
+    std::string text;
+    for (const auto& l : lane_lines) text += l + "\n";
+    writeFileAtomically(out_dir / "lanes.tusimple.jsonl", text);
+  }
   writeFileAtomically(out_dir / "summary.json", sum.dump(2) + "\n");
 
   // --- Report. -----------------------------------------------------------------------------
@@ -833,7 +1069,30 @@ int runDetect(const DetectOptions& opt) {
                 << " matched signs of other classes)\n";
     }
   }
-  std::cout << "wrote signs.json and summary.json" << (opt.annotate ? " and annotated/" : "")
+  {
+    const auto [lm, lp] = medianP95(lane_ms);
+    std::cout << "lanes: " << lane_count << " in " << read << " " << unit
+              << (read == 1 ? "" : "s") << " (" << frames_with_lanes << " with any), "
+              << std::fixed << std::setprecision(1) << lm << " ms per " << unit << " (median)";
+    if (evaluate_lanes) {
+      auto num = [](double v) {
+        std::ostringstream o;
+        if (std::isfinite(v))
+          o << std::fixed << std::setprecision(3) << v;
+        else
+          o << "-";
+        return o.str();
+      };
+      std::cout << "; against " << opt.lane_gt_file << " (" << tusimple_totals.frames
+                << " labelled frames, " << lane_labels_missing.size()
+                << " missing): TuSimple accuracy " << num(tusimple_totals.accuracy()) << " fp "
+                << num(tusimple_totals.fp()) << " fn " << num(tusimple_totals.fn())
+                << ", CULane precision " << num(culane_totals.precision()) << " recall "
+                << num(culane_totals.recall()) << " F1 " << num(culane_totals.f1());
+    }
+    std::cout << "\n";
+  }
+  std::cout << "wrote signs.json, lanes.tusimple.jsonl and summary.json" << (opt.annotate ? " and annotated/" : "")
             << " to " << opt.out_dir << "\n";
   return 0;
 }

@@ -212,7 +212,8 @@ int main(int argc, char** argv) {
   bool detect_quiet = false;
   CLI::App* detect = app.add_subcommand(
       "detect",
-      "Run a sign detector on real footage at any resolution. INPUT is a video (anything "
+      "Run a sign detector and the lane detector on real footage at any resolution. INPUT is a "
+      "video (anything "
       "OpenCV reads: .mp4, .avi, .mkv, .mov, ...; a sequence, tracks carry over), one image, or "
       "a folder of images (.png .jpg .jpeg .ppm .bmp .tif .tiff .webp, sorted by name; each "
       "image on its own, the detector is reset before each). Writes OUT/signs.json (one entry "
@@ -225,7 +226,16 @@ int main(int argc, char** argv) {
       "triangles = 11,18-31, others don't care; images not listed have no signs. Unreadable "
       "images in a folder are skipped with a warning. Exit codes: 0 ok, 1 failed (e.g. an "
       "output cannot be written), 2 bad input (missing or unreadable input, nothing readable, "
-      "malformed gt line, bad option).");
+      "malformed gt line, bad option). Lanes: each image or frame is resized to 512x288 (inputs "
+      "of another aspect ratio than 16:9 are stretched, not cropped; summary.json counts them), "
+      "the robust MHT runs on it (videos: through the HMM tracker, its reported tracks), and "
+      "OUT/lanes.tusimple.jsonl gets one TuSimple line per image or frame in input pixels "
+      "(h_samples every round(10*H/720) px from the bottom up to the top of the lane ROI, the "
+      "bottom round(116*H/288) rows; raw_file = the image's name or VIDEO#FRAME; run_time = lane "
+      "ms). With --lane-gt (TuSimple label lines, matched by raw_file's file name) scores them: "
+      "TuSimple accuracy/fp/fn and CULane precision/recall/F1 over the labelled frames, in "
+      "summary.json lanes.evaluation; labelled frames not read count as frames without lanes. "
+      "--annotate draws the lanes (light blue; labels as white dots).");
   detect->add_option("input", detect_opt.input, "Video file, image file or folder of images")
       ->required();
   detect->add_option("--out", detect_opt.out_dir, "Output folder")->required();
@@ -235,6 +245,10 @@ int main(int argc, char** argv) {
   detect->add_option("--frames", detect_opt.max_frames, "Read at most N frames (or images)")
       ->check(CLI::NonNegativeNumber);
   detect->add_option("--gt", detect_opt.gt_file, "GTSDB gt.txt to evaluate against")
+      ->check(CLI::ExistingFile);
+  detect
+      ->add_option("--lane-gt", detect_opt.lane_gt_file,
+                   "TuSimple lane labels (JSON lines) to score the lanes against")
       ->check(CLI::ExistingFile);
   detect->add_option("--min-iou", detect_opt.min_iou, "Evaluation IoU threshold (default 0.5)")
       ->check(CLI::Range(0.01, 1.0));
