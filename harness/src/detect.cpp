@@ -457,9 +457,9 @@ using ground_truth::TusimpleLane;
 /// TuSimple rows of an input of this height: the lane ROI (the bottom 116 of 288 rows) and the
 /// 10-of-720 step, both scaled to the height.
 std::vector<int> laneHSamples(int height) {
-  const int roi = std::clamp(int(std::lround(double(pipeline::kLaneRoiRows) * height /
-                                             double(pipeline::kFrameHeight))),
-                             1, height);
+  const int roi = std::clamp(
+      int(std::lround(double(pipeline::kLaneRoiRows) * height / double(pipeline::kFrameHeight))), 1,
+      height);
   return ground_truth::tusimpleHSamples(height, roi);
 }
 
@@ -501,8 +501,8 @@ std::map<std::string, ground_truth::TusimpleRecord> loadLaneLabels(const std::st
     const std::string where = path + ":" + std::to_string(line_no) + ": field 'raw_file': ";
     const std::string key = fs::path(r.raw_file).filename().string();
     if (key.empty()) throw DetectInputError(where + "empty");
-    if (r.h_samples.empty()) throw DetectInputError(path + ":" + std::to_string(line_no) +
-                                                    ": field 'h_samples': empty");
+    if (r.h_samples.empty())
+      throw DetectInputError(path + ":" + std::to_string(line_no) + ": field 'h_samples': empty");
     const auto [it, fresh] = first_line.emplace(key, line_no);
     if (!fresh)
       throw DetectInputError(where + "'" + key + "' is labelled already on line " +
@@ -737,8 +737,8 @@ int runDetect(const DetectOptions& opt) {
     lane_count += long(xs.size());
     frames_with_lanes += xs.empty() ? 0 : 1;
     const std::string raw_file = frame >= 0 ? name + "#" + std::to_string(frame) : name;
-    lane_lines.push_back(ground_truth::tusimpleJsonLine(xs, h_samples, raw_file,
-                                                        std::round(lanes.ms * 1e3) / 1e3));
+    lane_lines.push_back(
+        ground_truth::tusimpleJsonLine(xs, h_samples, raw_file, std::round(lanes.ms * 1e3) / 1e3));
     const ground_truth::TusimpleRecord* label = nullptr;
     if (evaluate_lanes) {
       const auto it = lane_labels.find(raw_file);
@@ -932,9 +932,8 @@ int runDetect(const DetectOptions& opt) {
       for (const auto& [key, rec] : lane_labels)
         if (!lane_labels_used.count(key)) {
           lane_labels_missing.push_back(key);
-          tusimple_totals.add(
-              ground_truth::scoreTusimple({}, rec.lanes, rec.h_samples,
-                                      ground_truth::TusimpleParams::kTusimpleWidthPx));
+          tusimple_totals.add(ground_truth::scoreTusimple(
+              {}, rec.lanes, rec.h_samples, ground_truth::TusimpleParams::kTusimpleWidthPx));
           long gt_n = 0;
           for (const auto& l : rec.lanes) gt_n += labelPolyline(l, rec.h_samples).size() >= 2;
           ground_truth::CulaneFrameScore none;
@@ -945,22 +944,21 @@ int runDetect(const DetectOptions& opt) {
         warn(opt.lane_gt_file + " labels " + std::to_string(lane_labels_missing.size()) +
              " frame(s) that were not read (e.g. " + lane_labels_missing.front() +
              "); they count as frames without lanes");
-      lj["evaluation"] = {
-          {"lane_gt_file", opt.lane_gt_file},
-          {"frames", tusimple_totals.frames},
-          {"frames_missing", lane_labels_missing.size()},
-          {"missing", lane_labels_missing},
-          {"tusimple",
-           {{"accuracy", rate(tusimple_totals.accuracy())},
-            {"fp", rate(tusimple_totals.fp())},
-            {"fn", rate(tusimple_totals.fn())}}},
-          {"culane",
-           {{"tp", culane_totals.tp},
-            {"fp", culane_totals.fp},
-            {"fn", culane_totals.fn},
-            {"precision", rate(culane_totals.precision())},
-            {"recall", rate(culane_totals.recall())},
-            {"f1", rate(culane_totals.f1())}}}};
+      lj["evaluation"] = {{"lane_gt_file", opt.lane_gt_file},
+                          {"frames", tusimple_totals.frames},
+                          {"frames_missing", lane_labels_missing.size()},
+                          {"missing", lane_labels_missing},
+                          {"tusimple",
+                           {{"accuracy", rate(tusimple_totals.accuracy())},
+                            {"fp", rate(tusimple_totals.fp())},
+                            {"fn", rate(tusimple_totals.fn())}}},
+                          {"culane",
+                           {{"tp", culane_totals.tp},
+                            {"fp", culane_totals.fp},
+                            {"fn", culane_totals.fn},
+                            {"precision", rate(culane_totals.precision())},
+                            {"recall", rate(culane_totals.recall())},
+                            {"f1", rate(culane_totals.f1())}}}};
     }
     sum["lanes"] = lj;
   }
@@ -1071,9 +1069,9 @@ int runDetect(const DetectOptions& opt) {
   }
   {
     const auto [lm, lp] = medianP95(lane_ms);
-    std::cout << "lanes: " << lane_count << " in " << read << " " << unit
-              << (read == 1 ? "" : "s") << " (" << frames_with_lanes << " with any), "
-              << std::fixed << std::setprecision(1) << lm << " ms per " << unit << " (median)";
+    std::cout << "lanes: " << lane_count << " in " << read << " " << unit << (read == 1 ? "" : "s")
+              << " (" << frames_with_lanes << " with any), " << std::fixed << std::setprecision(1)
+              << lm << " ms per " << unit << " (median)";
     if (evaluate_lanes) {
       auto num = [](double v) {
         std::ostringstream o;
@@ -1092,8 +1090,8 @@ int runDetect(const DetectOptions& opt) {
     }
     std::cout << "\n";
   }
-  std::cout << "wrote signs.json, lanes.tusimple.jsonl and summary.json" << (opt.annotate ? " and annotated/" : "")
-            << " to " << opt.out_dir << "\n";
+  std::cout << "wrote signs.json, lanes.tusimple.jsonl and summary.json"
+            << (opt.annotate ? " and annotated/" : "") << " to " << opt.out_dir << "\n";
   return 0;
 }
 

@@ -143,14 +143,47 @@ bool extendTo(const cv::Point2d& from, const cv::Point2d& toward, double v_targe
   return true;
 }
 
-/// extend_polylines of MhtParams: near end to v_bottom, far end to v_top.
-void extendPolyline(std::vector<cv::Point2d>& poly, int cols, double v_top, double v_bottom) {
+/// Shortens the extension from `from` to `to` (image px) to where it first runs over more than
+/// max_off consecutive rows of pixels that are not grey (BGR spread above max_spread): a red or
+/// blue vehicle body hides the boundary, and beyond it the boundary may end (a junction).
+/// False when not even one row is left.
+bool clipToGreyPath(const cv::Mat& bgr, const cv::Point2d& from, cv::Point2d& to, int max_spread,
+                    int max_off) {
+  if (max_spread <= 0) return true;
+  const double dv = to.y - from.y;
+  const int steps = static_cast<int>(std::floor(std::abs(dv)));
+  int off = 0;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = k / std::abs(dv);
+    const int u = static_cast<int>(std::lround(from.x + t * (to.x - from.x)));
+    const int v = static_cast<int>(std::lround(from.y + t * dv));
+    if (u < 0 || u >= bgr.cols || v < 0 || v >= bgr.rows) break;
+    const uchar* p = bgr.ptr<uchar>(v) + 3 * u;
+    const int spread = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+    off = spread > max_spread ? off + 1 : 0;
+    if (off > max_off) {
+      const int keep = k - off;  // the last grey row
+      if (keep < 1) return false;
+      const double tk = keep / std::abs(dv);
+      to = {from.x + tk * (to.x - from.x), from.y + tk * dv};
+      return true;
+    }
+  }
+  return true;
+}
+
+/// extend_polylines of MhtParams: near end to v_bottom, far end to v_top (each stopped on a
+/// coloured occluder, see clipToGreyPath).
+void extendPolyline(std::vector<cv::Point2d>& poly, const cv::Mat& bgr, double v_top,
+                    double v_bottom, int max_spread, int max_off) {
   if (poly.size() < 2) return;
   cv::Point2d q;
-  if (poly.front().y < v_bottom && extendTo(poly[0], poly[1], v_bottom, cols, q))
+  if (poly.front().y < v_bottom && extendTo(poly[0], poly[1], v_bottom, bgr.cols, q) &&
+      clipToGreyPath(bgr, poly[0], q, max_spread, max_off))
     poly.insert(poly.begin(), q);
   const size_t n = poly.size();
-  if (poly.back().y > v_top && extendTo(poly[n - 1], poly[n - 2], v_top, cols, q))
+  if (poly.back().y > v_top && extendTo(poly[n - 1], poly[n - 2], v_top, bgr.cols, q) &&
+      clipToGreyPath(bgr, poly[n - 1], q, max_spread, max_off))
     poly.push_back(q);
 }
 
@@ -205,11 +238,14 @@ class MhtDetector final : public LaneDetector {
     if (p_.min_slant_deg > 0) dropFlatCandidates(res.candidates);
     cols_ = bgr.cols;
     rows_ = bgr.rows;
-    const bool by_rows = p_.min_lane_rows > 0;
+    frame_ = &bgr;
+    const bool by_rows = p_.min_lane_rows > 0 || p_.merge_lanes_px > 0;
     res.lanes =
         groupLinesImpl(res.candidates, p_.group_theta_deg, p_.group_r_px, p_.min_cluster_intensity,
                        by_rows ? static_cast<int>(res.candidates.size()) : p_.max_lanes, &lane_of_);
+    if (p_.merge_lanes_px > 0) mergeContinuingLanes(res, global);
     buildPolylines(res, global);
+    frame_ = nullptr;
     if (by_rows) {
       size_t out = 0;
       for (size_t i = 0; i < res.lanes.size() && static_cast<int>(out) < p_.max_lanes; ++i) {
@@ -245,8 +281,107 @@ class MhtDetector final : public LaneDetector {
       poly = joinPieces(pieces_);
       spans_[lane] = poly.size() >= 2 ? poly.front().y - poly.back().y : 0.0;
       if (p_.fit_polynomial) fitQuadratic(pieces_, poly);
-      if (p_.extend_polylines) extendPolyline(poly, cols_, rows_ - p_.roi_rows - 0.5, rows_ - 0.5);
+      if (p_.extend_polylines)
+        extendPolyline(poly, *frame_, rows_ - p_.roi_rows - 0.5, rows_ - 0.5, p_.extend_max_spread,
+                       p_.extend_max_off_rows);
     }
+  }
+
+  /// The joined pieces of the candidates whose lane_of_ is in `lanes` (no fit, no extension).
+  std::vector<cv::Point2d> rawPolyline(const LaneResult& res, const PolarFrame& global,
+                                       const std::vector<int>& lane_root, int root) {
+    pieces_.clear();
+    Piece piece;
+    for (size_t i = 0; i < res.candidates.size(); ++i) {
+      if (lane_of_[i] >= 0 && lane_root[lane_of_[i]] == root &&
+          clipToCell(res.candidates[i], global, cells_[i], piece))
+        pieces_.push_back(piece);
+    }
+    return joinPieces(pieces_);
+  }
+
+  /// merge_lanes_px of MhtParams: lanes in intensity order, each weaker one that continues a
+  /// stronger one joins it; lane_of_ and res.lanes are renumbered.
+  void mergeContinuingLanes(LaneResult& res, const PolarFrame& global) {
+    const int n = static_cast<int>(res.lanes.size());
+    std::vector<int> root(n);
+    std::iota(root.begin(), root.end(), 0);
+    std::vector<std::vector<cv::Point2d>> raw(n);
+    for (int i = 0; i < n; ++i) raw[i] = rawPolyline(res, global, root, i);
+    for (int i = 0; i < n; ++i) {
+      if (root[i] != i) continue;
+      for (int j = i + 1; j < n; ++j) {
+        if (root[j] != j || !continues(raw[i], raw[j])) continue;
+        root[j] = i;
+        res.lanes[i].intensity += res.lanes[j].intensity;
+        raw[i] = rawPolyline(res, global, root, i);
+      }
+    }
+    std::vector<int> index(n, -1);
+    std::vector<PolarLine> kept;
+    for (int i = 0; i < n; ++i) {
+      if (root[i] != i) continue;
+      index[i] = static_cast<int>(kept.size());
+      kept.push_back(res.lanes[i]);
+    }
+    for (int& l : lane_of_)
+      if (l >= 0) l = index[root[l]];
+    // Merging only adds intensity to the stronger lane, so the order by intensity may change.
+    std::vector<int> order(kept.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return kept[a].intensity > kept[b].intensity; });
+    std::vector<int> rank(kept.size());
+    res.lanes.clear();
+    for (size_t r = 0; r < order.size(); ++r) {
+      rank[order[r]] = static_cast<int>(r);
+      res.lanes.push_back(kept[order[r]]);
+    }
+    for (int& l : lane_of_)
+      if (l >= 0) l = rank[l];
+  }
+
+  /// Column of a near-to-far polyline at row v, NaN outside it.
+  static double polyX(const std::vector<cv::Point2d>& poly, double v) {
+    for (size_t i = 0; i + 1 < poly.size(); ++i) {
+      const cv::Point2d &a = poly[i], &b = poly[i + 1];
+      if (v > a.y + 1e-9 || v < b.y - 1e-9) continue;
+      const double dv = a.y - b.y;
+      return dv < 1e-12 ? 0.5 * (a.x + b.x) : a.x + (a.y - v) / dv * (b.x - a.x);
+    }
+    return NAN;
+  }
+
+  /// x of the line through p and q at row v (NaN when the segment is horizontal).
+  static double extrapolate(const cv::Point2d& p, const cv::Point2d& q, double v) {
+    const double dv = q.y - p.y;
+    return std::abs(dv) < 1e-9 ? NAN : p.x + (v - p.y) / dv * (q.x - p.x);
+  }
+
+  bool continues(const std::vector<cv::Point2d>& a, const std::vector<cv::Point2d>& b) const {
+    if (a.size() < 2 || b.size() < 2) return false;
+    const double tol = p_.merge_lanes_px;
+    const double lo = std::max(a.back().y, b.back().y), hi = std::min(a.front().y, b.front().y);
+    if (hi - lo >= 4.0) {
+      double sum = 0;
+      int k = 0;
+      for (double v = lo; v <= hi; v += 2.0) {
+        const double d = std::abs(polyX(a, v) - polyX(b, v));
+        if (!std::isfinite(d)) continue;
+        sum += d;
+        ++k;
+      }
+      return k > 0 && sum / k <= tol;
+    }
+    // Disjoint in rows: near one's far end against far one's near end, both ways.
+    const auto& nr = a.back().y > b.back().y ? a : b;
+    const auto& fr = a.back().y > b.back().y ? b : a;
+    const double gap = std::max(0.0, nr.back().y - fr.front().y);
+    const double allow = tol + 0.2 * gap;
+    const size_t m = nr.size();
+    const double x1 = extrapolate(nr[m - 2], nr[m - 1], fr.front().y);
+    const double x2 = extrapolate(fr[1], fr[0], nr.back().y);
+    return std::abs(x1 - fr.front().x) <= allow && std::abs(x2 - nr.back().x) <= allow;
   }
 
   /// Drops candidates within min_slant_deg of horizontal, and their cells.
@@ -266,7 +401,8 @@ class MhtDetector final : public LaneDetector {
 
   MhtParams p_;
   int cols_ = 0, rows_ = 0;
-  std::vector<double> spans_;  // per lane, rows covered by its pieces, px
+  const cv::Mat* frame_ = nullptr;  // the frame being detected, during detect() only
+  std::vector<double> spans_;       // per lane, rows covered by its pieces, px
   cv::Mat binary_;
   HoughAccumulator hough_;
   std::vector<Cell> cells_;  // per candidate, the partition it came from
@@ -519,6 +655,7 @@ MhtParams robustMhtParams() {
   p.min_lane_rows = 20.0;
   p.min_partition_votes = 0.3;
   p.min_cluster_intensity = 40.0;
+  p.merge_lanes_px = 8.0;
   p.max_lanes = 4;
   return p;
 }

@@ -201,8 +201,10 @@ TEST(Cli, LaneBenchScoresEveryMethodOnTheSameFrames) {
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream f(out / "lane_bench.json");
   const nlohmann::json j = nlohmann::json::parse(f);
-  ASSERT_EQ(j.size(), 5u);  // mht, mht_hmm, classical, houghp, udacity
+  // mht, mht_hmm, mht_adaptive, mht_robust, mht_robust_hmm, classical, houghp, udacity
+  ASSERT_EQ(j.size(), 8u);
   for (const auto& row : j) {
+    EXPECT_TRUE(row["lateral_error_m"]["20m"].contains("median")) << row.dump();
     EXPECT_EQ(row["scenario"], "straight_day");
     EXPECT_EQ(row["frames"], 20);
     // Every method sees the same frames; on the day baseline each finds some lanes.

@@ -7,11 +7,15 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -61,6 +65,9 @@ std::string q(const fs::path& p) {
 }
 
 const cv::Point kCentre{200, 150};
+// Floors of UdacityHandLabelsHold (set from the measured values, see there).
+constexpr double kUdacityAccuracyFloor = 0.9;  // measured 1.000 (0.975)
+constexpr double kUdacityF1Floor = 0.7;        // measured 0.800
 const int kRadius = 40;
 
 // gt.txt line for the drawn sign.
@@ -74,7 +81,7 @@ TEST(Detect, HelpExplainsInputsOutputsAndExitCodes) {
   const Result r = runCli("detect --help");
   EXPECT_EQ(r.code, 0);
   for (const char* s : {"signs.json", "summary.json", "--gt", "--annotate", "--detector", "folder",
-                        "video", "Exit codes"})
+                        "video", "Exit codes", "--lane-gt", "lanes.tusimple.jsonl", "16:9"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
 
@@ -316,6 +323,199 @@ TEST(Detect, GtsdbDevRecallAndPrecisionHold) {
   EXPECT_EQ(ev["overall"]["gt"], 81);  // 52 circle and 29 triangle targets of the 119 signs
   EXPECT_GE(ev["overall"]["recall"].get<double>(), 0.47);
   EXPECT_GE(ev["overall"]["precision"].get<double>(), 0.77);
+}
+
+// --- Lanes ------------------------------------------------------------------------------------
+
+// A 960x540 road: grey asphalt, two solid white boundaries converging toward the horizon as a
+// forward camera sees them. Left from (kLeftBottom, 539) to (kLeftTop, 300), right from
+// (kRightBottom, 539) to (kRightTop, 300).
+constexpr double kLeftBottom = 190, kLeftTop = 430, kRightBottom = 830, kRightTop = 540;
+
+double laneX(double bottom, double top, double v) {
+  return bottom + (top - bottom) * (539.0 - v) / (539.0 - 300.0);
+}
+
+cv::Mat drawnRoad() {
+  cv::Mat img(540, 960, CV_8UC3, cv::Scalar(95, 98, 100));
+  cv::Mat noise(img.size(), CV_8UC3);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(6));
+  img += noise;
+  cv::rectangle(img, {0, 0}, {959, 299}, cv::Scalar(200, 170, 120), cv::FILLED);  // sky
+  for (const auto& [b, t] : {std::pair{kLeftBottom, kLeftTop}, {kRightBottom, kRightTop}})
+    cv::line(img, {int(b), 539}, {int(t), 300}, cv::Scalar(235, 235, 235), 10, cv::LINE_AA);
+  return img;
+}
+
+// TuSimple rows of a 540 px high input: every round(10 * 540 / 720) = 8 px from 532 up to the
+// top of the lane ROI, the bottom round(116 * 540 / 288) = 218 rows (322).
+std::vector<int> rows540() {
+  std::vector<int> r;
+  for (int v = 324; v <= 532; v += 8) r.push_back(v);
+  return r;
+}
+
+// A TuSimple label line for the drawn road, both lanes shifted by dx px, on the given rows.
+std::string roadLabel(const std::string& raw_file, double dx,
+                      const std::vector<int>& rows = rows540()) {
+  json lanes = json::array();
+  for (const auto& [b, t] : {std::pair{kLeftBottom, kLeftTop}, {kRightBottom, kRightTop}}) {
+    json xs = json::array();
+    for (int v : rows) xs.push_back(int(std::lround(laneX(b, t, v) + dx)));
+    lanes.push_back(xs);
+  }
+  return json{{"lanes", lanes}, {"h_samples", rows}, {"raw_file", raw_file}}.dump() + "\n";
+}
+
+std::vector<json> readJsonLines(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<json> out;
+  std::string line;
+  while (std::getline(f, line))
+    if (!line.empty()) out.push_back(json::parse(line));
+  return out;
+}
+
+TEST(DetectLanes, DrawnRoadGivesTwoLanesNearTheDrawnLines) {
+  const fs::path d = freshDir("lanes_drawn");
+  fs::create_directories(d / "in");
+  ASSERT_TRUE(cv::imwrite((d / "in" / "road.png").string(), drawnRoad()));
+  const Result r =
+      runCli("detect " + q(d / "in") + " --detector peer --annotate -q --out " + q(d / "out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<json> lines = readJsonLines(d / "out" / "lanes.tusimple.jsonl");
+  ASSERT_EQ(lines.size(), 1u);
+  const json& e = lines[0];
+  EXPECT_EQ(e["raw_file"], "road.png");
+  EXPECT_EQ(e["h_samples"].get<std::vector<int>>(), rows540());
+  EXPECT_TRUE(e["run_time"].is_number());
+  ASSERT_EQ(e["lanes"].size(), 2u) << e.dump();
+  // Each drawn boundary has a predicted lane within 15 px on most rows where it is present.
+  for (const auto& [b, t] : {std::pair{kLeftBottom, kLeftTop}, {kRightBottom, kRightTop}}) {
+    int best = 0;
+    for (const json& lane : e["lanes"]) {
+      int near = 0;
+      for (size_t k = 0; k < rows540().size(); ++k) {
+        const int x = lane[k].get<int>();
+        if (x >= 0 && std::abs(x - laneX(b, t, rows540()[k])) <= 15) ++near;
+      }
+      best = std::max(best, near);
+    }
+    EXPECT_GE(best, int(rows540().size() * 3 / 4)) << "lane from x " << b << ": " << e.dump();
+  }
+  const json sum = readJson(d / "out" / "summary.json");
+  ASSERT_TRUE(sum.contains("lanes"));
+  EXPECT_EQ(sum["lanes"]["lanes"], 2);
+  EXPECT_TRUE(sum["lanes"]["ms_per_frame"].contains("median"));
+  EXPECT_FALSE(sum["lanes"].contains("evaluation"));
+  EXPECT_TRUE(fs::exists(d / "out" / "annotated" / "road.png"));
+}
+
+TEST(DetectLanes, LabelsOnTheDrawnLinesScoreHighShiftedOnesLow) {
+  const fs::path d = freshDir("lanes_gt");
+  ASSERT_TRUE(cv::imwrite((d / "road.png").string(), drawnRoad()));
+  writeText(d / "right.jsonl", roadLabel("some/folder/road.png", 0.0));
+  writeText(d / "shifted.jsonl", roadLabel("road.png", 100.0));
+  // Other rows than ours (TuSimple's 720 px rows scaled by 0.75, every 7.5 px rounded): the
+  // prediction is re-sampled on them.
+  std::vector<int> rows;
+  for (int k = 0; k < 28; ++k) rows.push_back(int(std::lround(330 + 7.5 * k)));
+  writeText(d / "resampled.jsonl", roadLabel("road.png", 0.0, rows));
+  for (const char* f : {"right", "resampled", "shifted"}) {
+    const fs::path out = d / (std::string("out_") + f);
+    const Result r = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+                            q(d / (std::string(f) + ".jsonl")) + " -q --out " + q(out));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("TuSimple accuracy"), std::string::npos) << r.output;
+    const json ev = readJson(out / "summary.json")["lanes"]["evaluation"];
+    EXPECT_EQ(ev["frames"], 1);
+    EXPECT_EQ(ev["frames_missing"], 0);
+    const double acc = ev["tusimple"]["accuracy"].get<double>();
+    const double f1 = ev["culane"]["f1"].get<double>();
+    for (const char* k : {"accuracy", "fp", "fn"}) EXPECT_TRUE(ev["tusimple"].contains(k)) << k;
+    for (const char* k : {"precision", "recall", "f1"}) EXPECT_TRUE(ev["culane"].contains(k)) << k;
+    if (std::string(f) != "shifted") {
+      EXPECT_GE(acc, 0.9) << ev.dump();
+      EXPECT_GE(f1, 0.9) << ev.dump();
+    } else {
+      EXPECT_LT(acc, 0.5) << ev.dump();
+      EXPECT_LT(f1, 0.5) << ev.dump();
+    }
+  }
+}
+
+TEST(DetectLanes, LabelledFrameNotReadCountsAsMissing) {
+  const fs::path d = freshDir("lanes_missing");
+  ASSERT_TRUE(cv::imwrite((d / "road.png").string(), drawnRoad()));
+  writeText(d / "gt.jsonl", roadLabel("road.png", 0.0) + roadLabel("elsewhere.png", 0.0));
+  const Result r = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+                          q(d / "gt.jsonl") + " -q --out " + q(d / "out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("elsewhere.png"), std::string::npos) << r.output;  // the warning
+  const json ev = readJson(d / "out" / "summary.json")["lanes"]["evaluation"];
+  EXPECT_EQ(ev["frames"], 2);
+  EXPECT_EQ(ev["frames_missing"], 1);
+  EXPECT_LE(ev["tusimple"]["accuracy"].get<double>(), 0.5);
+}
+
+TEST(DetectLanes, MalformedLabelFileExits2NamingFileAndLine) {
+  const fs::path d = freshDir("lanes_bad_gt");
+  ASSERT_TRUE(cv::imwrite((d / "road.png").string(), drawnRoad()));
+  writeText(d / "gt.jsonl", roadLabel("road.png", 0.0) +
+                                R"({"lanes": [[1, 2]], "h_samples": [324], )" +
+                                R"("raw_file": "b.png"})" + "\n");
+  const Result r = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+                          q(d / "gt.jsonl") + " --out " + q(d / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("gt.jsonl:2:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lanes[0]"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+
+  writeText(d / "gt.jsonl", "\n{not json\n");
+  const Result r2 = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+                           q(d / "gt.jsonl") + " --out " + q(d / "out"));
+  EXPECT_EQ(r2.code, 2) << r2.output;
+  EXPECT_NE(r2.output.find("gt.jsonl:2:"), std::string::npos) << r2.output;
+}
+
+TEST(DetectLanes, VideoFramesAreTrackedOneLinePerFrame) {
+  const fs::path d = freshDir("lanes_video");
+  cv::VideoWriter w((d / "road.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                    cv::Size(960, 540));
+  ASSERT_TRUE(w.isOpened()) << "no MJPG writer";
+  const cv::Mat road = drawnRoad();
+  for (int k = 0; k < 5; ++k) w.write(road);
+  w.release();
+  const Result r =
+      runCli("detect " + q(d / "road.avi") + " --detector peer -q --out " + q(d / "out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<json> lines = readJsonLines(d / "out" / "lanes.tusimple.jsonl");
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[3]["raw_file"], "road.avi#3");
+  EXPECT_EQ(lines.back()["lanes"].size(), 2u) << lines.back().dump();  // tracks confirmed
+  EXPECT_EQ(readJson(d / "out" / "summary.json")["lanes"]["tracker"], "hmm");
+}
+
+// Regression floor on the six hand-labelled Udacity frames (data/udacity_lanes/README.md):
+// 0.1 under what the robust MHT measured when the labels were made (TuSimple accuracy 1.000,
+// 0.975 with a later lane detector; CULane F1 0.800: 6 extra lanes over the six frames).
+TEST(DetectLanes, UdacityHandLabelsHold) {
+  const fs::path data = fs::path(ADES_SHARED_DATA) / "udacity-lanes";
+  // ADES_TEST_DATA_DIR is tests/harness/data of the source tree.
+  const fs::path source = fs::path(ADES_TEST_DATA_DIR).parent_path().parent_path().parent_path();
+  const fs::path labels = source / "data" / "udacity_lanes" / "labels.jsonl";
+  if (!fs::exists(data / "solidWhiteCurve.jpg"))
+    GTEST_SKIP() << "no " << data << " (ADES_SHARED_DATA)";
+  ASSERT_TRUE(fs::exists(labels)) << labels;
+  const fs::path d = freshDir("udacity");
+  const Result r =
+      runCli("detect " + q(data) + " --lane-gt " + q(labels) + " -q --out " + q(d / "out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json ev = readJson(d / "out" / "summary.json")["lanes"]["evaluation"];
+  EXPECT_EQ(ev["frames"], 6);
+  EXPECT_EQ(ev["frames_missing"], 0);
+  EXPECT_GE(ev["tusimple"]["accuracy"].get<double>(), kUdacityAccuracyFloor) << ev.dump();
+  EXPECT_GE(ev["culane"]["f1"].get<double>(), kUdacityF1Floor) << ev.dump();
 }
 
 }  // namespace

@@ -47,7 +47,9 @@ struct RemapParams {
   /// a sunlit pavement passes Table 3.2 but is bright on one side; a run touching the frame's
   /// edge is judged by its other side only.
   bool ridge_check = false;
-  double ridge_ratio = 0.75;  ///< side / run brightness; curb top 195 beside sidewalk 163 is 0.84
+  /// side / run brightness: a curb top 195 beside its sidewalk 163 is 0.84 (dropped), a marking
+  /// 243 beside a sunlit kerb face 186 is 0.77 (kept; curve_day's left edge)
+  double ridge_ratio = 0.8;
   int ridge_side_px = 6;  ///< px beyond each end searched for the dark side (past anti-aliasing)
   int ridge_max_run_px = 48;  ///< px, longest run kept: wider than a slanted edge line up close
   /// With ridge_check, pixels are first marked where min(R, G) > ridge_threshold_scale x
@@ -95,6 +97,12 @@ struct MhtParams {
   /// crosses only a few rows gathers too few votes for a candidate, so the joined pieces stop
   /// short of where the boundary is still visible; TuSimple and CULane score the missing rows.
   bool extend_polylines = false;
+  /// The extension stops before it runs over more than extend_max_off_rows consecutive rows of
+  /// coloured pixels (max - min of B, G, R above extend_max_spread): a red or blue vehicle hides
+  /// the boundary, and beyond it the boundary may end (a junction). Asphalt and paint are grey.
+  /// 0 = no check.
+  int extend_max_spread = 30;
+  int extend_max_off_rows = 2;  ///< rows
   /// deg, candidates within this of horizontal in the image are dropped before grouping (ours;
   /// 0 keeps all, the thesis). A forward camera sees lane boundaries slanted; near-horizontal
   /// lines are stop lines, kerbs and building bases across the far ROI.
@@ -104,6 +112,13 @@ struct MhtParams {
   /// visible rows (LaneGtParams::min_visible_rows); shorter clusters are posts, shadows and
   /// vehicle edges.
   double min_lane_rows = 0.0;
+  /// px, lanes (clusters) whose joined polylines run within this of each other over the rows
+  /// they share, or continue each other across a gap (each end segment extended meets the
+  /// other's end within this plus 0.2 px per row of gap), are one boundary: the weaker's
+  /// candidates join the stronger's polyline and intensity (ours; 0 = off, the thesis). On a
+  /// bend the partitions' slopes drift by more than group_theta_deg from near to far, so the
+  /// grouping alone splits one curved marking into two lanes.
+  double merge_lanes_px = 0.0;
 };
 
 /// The thesis' MHT with this project's options on (all ours, each documented at its field):
