@@ -3,6 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+
+#include <opencv2/core/hal/intrin.hpp>
+
+#if ADES_HOUGH_AVX2
+#include <immintrin.h>
+#endif
 
 namespace ades::pipeline {
 
@@ -19,6 +26,15 @@ void HoughAccumulator::setResolution(double theta_step_deg, double rho_step_px) 
     cos_[i] = static_cast<float>(std::cos(t) / rho_step_px);
     sin_[i] = static_cast<float>(std::sin(t) / rho_step_px);
   }
+}
+
+bool HoughAccumulator::allowAvx2(bool allow) {
+#if ADES_HOUGH_AVX2
+  avx2_ = allow && __builtin_cpu_supports("avx2");
+#else
+  (void)allow;
+#endif
+  return avx2_;
 }
 
 int HoughAccumulator::collectPoints(const cv::Mat& binary) {
@@ -50,7 +66,7 @@ int HoughAccumulator::collectPoints(const cv::Mat& binary) {
   return static_cast<int>(xs_.size());
 }
 
-void HoughAccumulator::vote(cv::Size view_size) {
+int HoughAccumulator::sizeRho(cv::Size view_size) {
   CV_Assert(!cos_.empty() && view_size.width > 0 && view_size.height > 0);
   // theta in [0, 180) puts rho in [-(w - 1), hypot(w - 1, h - 1)]; one spare bin each side
   // keeps rounding and the local-maximum test in range.
@@ -60,7 +76,11 @@ void HoughAccumulator::vote(cv::Size view_size) {
   // A cell counts the pixels of a band rho_step wide across the view: far below int16 range
   // for any frame-sized view, and int16 halves the memory cleared and scanned per partition.
   CV_Assert((rho_step_px_ + 2.0) * (std::hypot(w1, h1) + 2.0) < 32767.0);
-  const int num_theta = static_cast<int>(cos_.size());
+  return static_cast<int>(cos_.size());
+}
+
+void HoughAccumulator::vote(cv::Size view_size) {
+  const int num_theta = sizeRho(view_size);
   acc_.assign(static_cast<size_t>(num_theta) * num_rho_, 0);
 
   const int n = static_cast<int>(xs_.size());
@@ -92,6 +112,172 @@ HoughPeak HoughAccumulator::bestLine() const {
   }
   const int16_t* row = acc_.data() + static_cast<size_t>(best_t) * num_rho_;
   const int best_r = static_cast<int>(std::find(row, row + num_rho_, best) - row);
+  return {(best_r - rho_offset_) * rho_step_px_, best_t * theta_step_deg_, best};
+}
+
+namespace {
+
+// Bins of voteBest(): for each point trunc(x * c + y * s + bias), the same float operations in
+// the same order as vote() (no FMA contraction: neither path enables FMA), as int16, with their
+// minimum and maximum. Bins are in [0, 32767) (sizeRho()).
+/// The scalar bins of points [i, n), folded into lo and hi.
+void binsScalar(const float* xs, const float* ys, int i, int n, float c, float s, float bias,
+                uint16_t* bins, int& lo, int& hi) {
+  int l = lo, h = hi;
+  for (; i < n; ++i) {
+    const int b = static_cast<int>(xs[i] * c + ys[i] * s + bias);
+    bins[i] = static_cast<uint16_t>(b);
+    l = std::min(l, b);
+    h = std::max(h, b);
+  }
+  lo = l;
+  hi = h;
+}
+
+void binsSimd128(const float* xs, const float* ys, int n, float c, float s, float bias,
+                 uint16_t* bins, int& lo, int& hi) {
+  lo = std::numeric_limits<int16_t>::max();
+  hi = 0;
+#if CV_SIMD128
+  if (n >= 8) {
+    const cv::v_float32x4 vc = cv::v_setall_f32(c), vs = cv::v_setall_f32(s),
+                          vb = cv::v_setall_f32(bias);
+    cv::v_int16x8 vlo = cv::v_setall_s16(std::numeric_limits<int16_t>::max());
+    cv::v_int16x8 vhi = cv::v_setzero_s16();
+    // The last vector overlaps the previous one instead of a scalar tail: same bins rewritten.
+    for (int i = 0;; i += 8) {
+      if (i + 8 > n) i = n - 8;
+      const cv::v_float32x4 f0 = cv::v_load(xs + i) * vc + cv::v_load(ys + i) * vs + vb;
+      const cv::v_float32x4 f1 = cv::v_load(xs + i + 4) * vc + cv::v_load(ys + i + 4) * vs + vb;
+      const cv::v_int16x8 b = cv::v_pack(cv::v_trunc(f0), cv::v_trunc(f1));
+      cv::v_store(reinterpret_cast<int16_t*>(bins + i), b);
+      vlo = cv::v_min(vlo, b);
+      vhi = cv::v_max(vhi, b);
+      if (i + 8 == n) break;
+    }
+    lo = cv::v_reduce_min(vlo);
+    hi = cv::v_reduce_max(vhi);
+    return;
+  }
+#endif
+  binsScalar(xs, ys, 0, n, c, s, bias, bins, lo, hi);
+}
+
+#if ADES_HOUGH_AVX2
+// binsSimd128() with 8-float vectors, for CPUs that have AVX2 (checked at run time; the build
+// stays baseline x86-64). target("avx2") does not enable FMA, so the rounding is unchanged.
+__attribute__((target("avx2"))) void binsAvx2(const float* xs, const float* ys, int n, float c,
+                                              float s, float bias, uint16_t* bins, int& lo,
+                                              int& hi) {
+  if (n < 16) return binsSimd128(xs, ys, n, c, s, bias, bins, lo, hi);
+  const __m256 vc = _mm256_set1_ps(c), vs = _mm256_set1_ps(s), vb = _mm256_set1_ps(bias);
+  __m256i vlo = _mm256_set1_epi16(std::numeric_limits<int16_t>::max());
+  __m256i vhi = _mm256_setzero_si256();
+  for (int i = 0;; i += 16) {
+    if (i + 16 > n) i = n - 16;  // overlapping last vector, as in binsSimd128()
+    const __m256 f0 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(xs + i), vc),
+                                                  _mm256_mul_ps(_mm256_loadu_ps(ys + i), vs)),
+                                    vb);
+    const __m256 f1 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(xs + i + 8), vc),
+                                                  _mm256_mul_ps(_mm256_loadu_ps(ys + i + 8), vs)),
+                                    vb);
+    // packs works within 128-bit lanes: restore point order with a 64-bit permute.
+    const __m256i b = _mm256_permute4x64_epi64(
+        _mm256_packs_epi32(_mm256_cvttps_epi32(f0), _mm256_cvttps_epi32(f1)), 0xD8);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bins + i), b);
+    vlo = _mm256_min_epi16(vlo, b);
+    vhi = _mm256_max_epi16(vhi, b);
+    if (i + 16 == n) break;
+  }
+  // Reduced in registers (a spill read back lane by lane would stall on store forwarding).
+  // Bins are non-negative, so the unsigned minpos applies; the maximum is the minimum of ~b.
+  const __m128i l = _mm_min_epi16(_mm256_castsi256_si128(vlo), _mm256_extracti128_si256(vlo, 1));
+  const __m128i h = _mm_max_epi16(_mm256_castsi256_si128(vhi), _mm256_extracti128_si256(vhi, 1));
+  lo = _mm_cvtsi128_si32(_mm_minpos_epu16(l)) & 0xFFFF;
+  hi =
+      0xFFFF - (_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_xor_si128(h, _mm_set1_epi32(-1)))) & 0xFFFF);
+}
+#endif
+
+}  // namespace
+
+HoughPeak HoughAccumulator::voteBest(cv::Size view_size) {
+  const int num_theta = sizeRho(view_size);
+  const int n = static_cast<int>(xs_.size());
+  if (n == 0) return {-rho_offset_ * rho_step_px_, 0.0, 0};  // bestLine() of an empty grid
+  constexpr int kLanes = 8;                                  // int16 lanes of a 128-bit vector
+  // Consecutive points (neighbours in a row) often hit the same bin: alternating them over
+  // kSubRows copies of the row breaks the store-to-load chain of their increments.
+  constexpr int kSubRows = 4;
+  // The row voted next was cleared kRing thetas ago: its zeroing (wide stores) has retired by
+  // then, so the narrow increments do not stall on a forwarding from a pending wide store.
+  constexpr int kRing = 4;
+  const int stride = (num_rho_ + kLanes - 1) / kLanes * kLanes;
+  const size_t ring_size = static_cast<size_t>(kSubRows) * stride;
+  if (row_.size() < kRing * ring_size) row_.assign(kRing * ring_size, 0);
+  // Two bin buffers: theta t + 1's bins are computed before theta t's are voted, so the
+  // scalar loads of the votes never wait on the forwarding of a just-issued vector store
+  // (which stalls for 256-bit stores on the AVX2 path).
+  const size_t bins_stride = (static_cast<size_t>(n) + 15) / 16 * 16;
+  bins16_.resize(2 * bins_stride);
+  const float* xs = xs_.data();
+  const float* ys = ys_.data();
+  const float bias = rho_offset_ + 0.5f;
+  int lo_next = 0, hi_next = 0;
+  auto computeBins = [&](int t) {
+    uint16_t* out = bins16_.data() + (t & 1) * bins_stride;
+#if ADES_HOUGH_AVX2
+    if (avx2_) return binsAvx2(xs, ys, n, cos_[t], sin_[t], bias, out, lo_next, hi_next);
+#endif
+    binsSimd128(xs, ys, n, cos_[t], sin_[t], bias, out, lo_next, hi_next);
+  };
+  computeBins(0);
+  int best = -1, best_t = 0, best_r = 0;
+  for (int t = 0; t < num_theta; ++t) {
+    int16_t* row = row_.data() + (t % kRing) * ring_size;
+    const uint16_t* bins = bins16_.data() + (t & 1) * bins_stride;
+    const int lo = lo_next, hi = hi_next;
+    if (t + 1 < num_theta) computeBins(t + 1);
+    int i = 0;
+    for (; i + kSubRows <= n; i += kSubRows) {
+      for (int k = 0; k < kSubRows; ++k) ++row[k * stride + bins[i + k]];
+    }
+    for (; i < n; ++i) ++row[bins[i]];
+    // Max over the touched range, whole vectors (the rest of the row is zero).
+    const int r0 = lo / kLanes * kLanes, r1 = (hi / kLanes + 1) * kLanes;
+    int m = 0;
+    {
+      int r = r0;
+#if CV_SIMD128
+      cv::v_int16x8 vm = cv::v_setzero_s16();
+      for (; r < r1; r += kLanes) {
+        cv::v_int16x8 v = cv::v_load(row + r);
+        for (int k = 1; k < kSubRows; ++k) v = v + cv::v_load(row + k * stride + r);
+        vm = cv::v_max(vm, v);
+      }
+      m = cv::v_reduce_max(vm);
+#endif
+      for (; r < r1; ++r) {
+        int v = 0;
+        for (int k = 0; k < kSubRows; ++k) v += row[k * stride + r];
+        m = std::max(m, v);
+      }
+    }
+    if (m > best) {
+      best = m;
+      best_t = t;
+      for (int r = r0; r < r1; ++r) {
+        int v = 0;
+        for (int k = 0; k < kSubRows; ++k) v += row[k * stride + r];
+        if (v == m) {
+          best_r = r;
+          break;
+        }
+      }
+    }
+    for (int k = 0; k < kSubRows; ++k)
+      std::memset(row + k * stride + r0, 0, sizeof(int16_t) * (r1 - r0));
+  }
   return {(best_r - rho_offset_) * rho_step_px_, best_t * theta_step_deg_, best};
 }
 

@@ -8,6 +8,13 @@
 
 #include <opencv2/core.hpp>
 
+// voteBest() computes its bins with AVX2 when the CPU has it (GCC / Clang on x86-64 only).
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define ADES_HOUGH_AVX2 1
+#else
+#define ADES_HOUGH_AVX2 0
+#endif
+
 namespace ades::pipeline {
 
 /// One accumulator cell, in the view's own frame: origin at its top-left pixel, y DOWN, so
@@ -23,6 +30,10 @@ class HoughAccumulator {
   /// Sets the resolution; tables are rebuilt only when it changes.
   void setResolution(double theta_step_deg, double rho_step_px);
 
+  /// Lets voteBest() use AVX2 when the CPU has it (the default), or keeps it on 128-bit
+  /// vectors (tests compare the two). Returns whether AVX2 is used.
+  bool allowAvx2(bool allow);
+
   /// Collects the nonzero pixels of `binary` (CV_8UC1 view). Returns their number, which
   /// bounds the votes of any line, so callers can skip vote() when it is too small.
   int collectPoints(const cv::Mat& binary);
@@ -32,6 +43,11 @@ class HoughAccumulator {
 
   /// The cell with most votes (first in theta-major order on ties).
   HoughPeak bestLine() const;
+
+  /// The peak vote() then bestLine() would give for the collected points, without keeping the
+  /// accumulator: each theta row is voted into a small reused buffer, scanned and cleared.
+  /// Afterwards bestLine() and topLines() are not valid until the next vote().
+  HoughPeak voteBest(cv::Size view_size);
 
   /// Total-least-squares fit of the collected points within band_px of the line, repeated
   /// around each new fit; votes unchanged. Keeps the line when too few points are near it.
@@ -47,11 +63,16 @@ class HoughAccumulator {
   std::vector<float> cos_;  // cos(theta) / rho_step
   std::vector<float> sin_;  // sin(theta) / rho_step
   std::vector<float> xs_, ys_;
-  std::vector<int> bins_;     // per-point bin for one theta
-  std::vector<int16_t> acc_;  // [theta][rho]
+  std::vector<int> bins_;         // per-point bin for one theta
+  std::vector<int16_t> acc_;      // [theta][rho]
+  std::vector<uint16_t> bins16_;  // voteBest(): per-point bin for one theta
+  std::vector<int16_t> row_;      // voteBest(): kSubRows interleaved rows of one theta
+  /// Sizes num_rho_ and rho_offset_ for a view; returns the number of thetas.
+  int sizeRho(cv::Size view_size);
   int num_rho_ = 0;
   int rho_offset_ = 0;  // bin of rho = 0
   std::vector<HoughPeak> peaks_;
+  bool avx2_ = allowAvx2(true);  // voteBest() runs binsAvx2()
 };
 
 }  // namespace ades::pipeline

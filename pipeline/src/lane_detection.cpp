@@ -225,8 +225,7 @@ class MhtDetector final : public LaneDetector {
         const cv::Mat part = binary_(cv::Rect(x0, band_top, w, h));
         // No line can have more votes than there are pixels.
         if (hough_.collectPoints(part) < std::max(min_votes, 1)) continue;
-        hough_.vote(part.size());
-        HoughPeak peak = hough_.bestLine();
+        HoughPeak peak = hough_.voteBest(part.size());
         if (peak.votes < min_votes) continue;
         if (p_.refine_band_px > 0)
           peak = hough_.refine(peak, p_.refine_band_px, p_.refine_iterations);

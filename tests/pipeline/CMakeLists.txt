@@ -13,3 +13,5 @@ ades_add_test(test_sign_classification
 ades_add_test(test_lane_tracking SOURCES test_lane_tracking.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_lane_peers SOURCES test_lane_peers.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_lane_robust SOURCES test_lane_robust.cpp LIBS ades::pipeline opencv_imgproc)
+ades_add_test(test_hough_accumulator SOURCES test_hough_accumulator.cpp LIBS ades::pipeline opencv_imgproc)
+target_include_directories(test_hough_accumulator PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
