@@ -231,42 +231,33 @@ HoughPeak HoughAccumulator::voteBest(cv::Size view_size) {
 #endif
     binsSimd128(xs, ys, n, cos_[t], sin_[t], bias, out, lo_next, hi_next);
   };
-  computeBins(0);
   int best = -1, best_t = 0, best_r = 0;
-  for (int t = 0; t < num_theta; ++t) {
+  // Max of theta t's row over the touched bins [lo, hi], in whole vectors (the rest of the row
+  // is zero), then the row is cleared. Thetas are scanned in increasing order, each taking the
+  // lead only with strictly more votes and at its first bin: bestLine()'s tie rule.
+  auto scanRow = [&](int t, int lo, int hi) {
     int16_t* row = row_.data() + (t % kRing) * ring_size;
-    const uint16_t* bins = bins16_.data() + (t & 1) * bins_stride;
-    const int lo = lo_next, hi = hi_next;
-    if (t + 1 < num_theta) computeBins(t + 1);
-    int i = 0;
-    for (; i + kSubRows <= n; i += kSubRows) {
-      for (int k = 0; k < kSubRows; ++k) ++row[k * stride + bins[i + k]];
-    }
-    for (; i < n; ++i) ++row[bins[i]];
-    // Max over the touched range, whole vectors (the rest of the row is zero).
     const int r0 = lo / kLanes * kLanes, r1 = (hi / kLanes + 1) * kLanes;
     int m = 0;
-    {
-      int r = r0;
+    int r = r0;
 #if CV_SIMD128
-      cv::v_int16x8 vm = cv::v_setzero_s16();
-      for (; r < r1; r += kLanes) {
-        cv::v_int16x8 v = cv::v_load(row + r);
-        for (int k = 1; k < kSubRows; ++k) v = v + cv::v_load(row + k * stride + r);
-        vm = cv::v_max(vm, v);
-      }
-      m = cv::v_reduce_max(vm);
+    cv::v_int16x8 vm = cv::v_setzero_s16();
+    for (; r < r1; r += kLanes) {
+      cv::v_int16x8 v = cv::v_load(row + r);
+      for (int k = 1; k < kSubRows; ++k) v = v + cv::v_load(row + k * stride + r);
+      vm = cv::v_max(vm, v);
+    }
+    m = cv::v_reduce_max(vm);
 #endif
-      for (; r < r1; ++r) {
-        int v = 0;
-        for (int k = 0; k < kSubRows; ++k) v += row[k * stride + r];
-        m = std::max(m, v);
-      }
+    for (; r < r1; ++r) {
+      int v = 0;
+      for (int k = 0; k < kSubRows; ++k) v += row[k * stride + r];
+      m = std::max(m, v);
     }
     if (m > best) {
       best = m;
       best_t = t;
-      for (int r = r0; r < r1; ++r) {
+      for (r = r0; r < r1; ++r) {
         int v = 0;
         for (int k = 0; k < kSubRows; ++k) v += row[k * stride + r];
         if (v == m) {
@@ -277,7 +268,26 @@ HoughPeak HoughAccumulator::voteBest(cv::Size view_size) {
     }
     for (int k = 0; k < kSubRows; ++k)
       std::memset(row + k * stride + r0, 0, sizeof(int16_t) * (r1 - r0));
+  };
+  computeBins(0);
+  int lo_prev = 0, hi_prev = 0;
+  for (int t = 0; t < num_theta; ++t) {
+    int16_t* row = row_.data() + (t % kRing) * ring_size;
+    const uint16_t* bins = bins16_.data() + (t & 1) * bins_stride;
+    const int lo = lo_next, hi = hi_next;
+    if (t + 1 < num_theta) computeBins(t + 1);
+    int i = 0;
+    for (; i + kSubRows <= n; i += kSubRows) {
+      for (int k = 0; k < kSubRows; ++k) ++row[k * stride + bins[i + k]];
+    }
+    for (; i < n; ++i) ++row[bins[i]];
+    // The previous theta is scanned now, not this one: its increments have retired, so the
+    // vector loads of the scan do not wait on forwarding from the narrow stores just issued.
+    if (t > 0) scanRow(t - 1, lo_prev, hi_prev);
+    lo_prev = lo;
+    hi_prev = hi;
   }
+  scanRow(num_theta - 1, lo_prev, hi_prev);
   return {(best_r - rho_offset_) * rho_step_px_, best_t * theta_step_deg_, best};
 }
 

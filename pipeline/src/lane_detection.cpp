@@ -7,6 +7,10 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "hough_accumulator.hpp"
 
 namespace ades::pipeline {
@@ -616,6 +620,45 @@ RemapParams effectiveRemap(const cv::Mat& bgr, const RemapParams& p) {
   return out;
 }
 
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define ADES_REMAP_SSSE3 1
+/// remapColors()' rule on a row's pixels in whole groups of 16, with SSSE3 byte shuffles (checked
+/// at run time; the build stays baseline x86-64, whose 3-channel deinterleave is slow): each byte
+/// is compared with t in place, byte k is ANDed with byte k + 1 (so byte 3i + 1 holds
+/// G > t && R > t for pixel i) and those bytes are gathered. Returns the pixels done.
+static __attribute__((target("ssse3"))) int remapRowSsse3(const uchar* src, uchar* dst, int cols,
+                                                          int t) {
+  // x > t for unsigned bytes: max(x, t + 1) == x. Thresholds outside [0, 255) are left to the
+  // scalar loop.
+  if (t < 0 || t >= 255) return 0;
+  const __m128i t1 = _mm_set1_epi8(static_cast<char>(t + 1));
+  const __m128i g0 = _mm_setr_epi8(1, 4, 7, 10, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+  const __m128i g1 = _mm_setr_epi8(-1, -1, -1, -1, -1, 0, 3, 6, 9, 12, 15, -1, -1, -1, -1, -1);
+  const __m128i g2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 2, 5, 8, 11, 14);
+  int x = 0;
+  for (; x + 16 <= cols; x += 16) {
+    const uchar* p = src + 3 * x;
+    const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const __m128i a1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16));
+    const __m128i a2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 32));
+    const __m128i m0 = _mm_cmpeq_epi8(_mm_max_epu8(a0, t1), a0);
+    const __m128i m1 = _mm_cmpeq_epi8(_mm_max_epu8(a1, t1), a1);
+    const __m128i m2 = _mm_cmpeq_epi8(_mm_max_epu8(a2, t1), a2);
+    // Byte k of c_j: mask k AND mask k + 1 of the 48 bytes (c0 bytes 0-15, c1 16-31, c2 32-46).
+    const __m128i c0 = _mm_and_si128(m0, _mm_alignr_epi8(m1, m0, 1));
+    const __m128i c1 = _mm_and_si128(m1, _mm_alignr_epi8(m2, m1, 1));
+    const __m128i c2 = _mm_and_si128(m2, _mm_srli_si128(m2, 1));
+    // Pixel i's G is byte 3i + 1: 1..13 in c0, 16..31 -> 0..15 of c1, 34..46 -> 2..14 of c2.
+    const __m128i out = _mm_or_si128(
+        _mm_or_si128(_mm_shuffle_epi8(c0, g0), _mm_shuffle_epi8(c1, g1)), _mm_shuffle_epi8(c2, g2));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + x), out);
+  }
+  return x;
+}
+#else
+#define ADES_REMAP_SSSE3 0
+#endif
+
 void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& params) {
   CV_Assert(!bgr.empty() && bgr.type() == CV_8UC3);
   CV_Assert(0 <= params.low_max && params.low_max <= params.mid_max && params.mid_max <= 255);
@@ -626,10 +669,16 @@ void remapColors(const cv::Mat& bgr, cv::Mat& binary, const RemapParams& params)
   const int t = params.ridge_check
                     ? static_cast<int>(std::lround(params.ridge_threshold_scale * p.low_max))
                     : p.low_max;
+#if ADES_REMAP_SSSE3
+  const bool ssse3 = __builtin_cpu_supports("ssse3");
+#endif
   for (int y = 0; y < bgr.rows; ++y) {
     const uchar* src = bgr.ptr<uchar>(y);
     uchar* dst = binary.ptr<uchar>(y);
     int x = 0;
+#if ADES_REMAP_SSSE3
+    if (ssse3) x = remapRowSsse3(src, dst, bgr.cols, t);
+#endif
 #if CV_SIMD128
     // The compiler does not vectorise the 3-channel stride on its own.
     const cv::v_uint8x16 thr = cv::v_setall_u8(static_cast<uchar>(t));

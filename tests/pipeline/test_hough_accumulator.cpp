@@ -5,6 +5,8 @@
 // peak, bit for bit, and so the same refined line.
 #include "hough_accumulator.hpp"
 
+#include "ades/pipeline/lane_detection.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -176,6 +178,33 @@ TEST(HoughAccumulator, ViewsAndOddSizesMatchReference) {
     cv::Mat img = cv::Mat::zeros(42, 128, CV_8UC1);
     for (int i = 0; i < n; ++i) img.at<uchar>((i * 7) % 42, (i * 3) % 128) = 255;
     checkImage(img, cv::format("%d points", n));
+  }
+}
+
+}  // namespace
+}  // namespace ades::pipeline
+
+namespace ades::pipeline {
+namespace {
+
+// remapColors() runs a run-time dispatched SSSE3 body on x86-64: it must follow the per-pixel
+// rule (G > low_max && R > low_max) on full-width ROIs for every threshold, 0 and 255 included.
+TEST(RemapColorsSimd, MatchesPerPixelRuleForAllThresholds) {
+  cv::Mat roi(116, 512 + 13, CV_8UC3);
+  cv::randu(roi, cv::Scalar::all(0), cv::Scalar::all(256));
+  for (int t : {0, 1, 90, 127, 128, 175, 200, 254, 255}) {
+    RemapParams p;
+    p.low_max = t;
+    p.mid_max = 255;
+    cv::Mat bin;
+    remapColors(roi, bin, p);
+    for (int y = 0; y < roi.rows; ++y) {
+      for (int x = 0; x < roi.cols; ++x) {
+        const cv::Vec3b px = roi.at<cv::Vec3b>(y, x);
+        ASSERT_EQ(bin.at<uchar>(y, x), (px[1] > t && px[2] > t) ? 255 : 0)
+            << "t " << t << " at " << x << "," << y;
+      }
+    }
   }
 }
 
