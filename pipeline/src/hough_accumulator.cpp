@@ -28,12 +28,16 @@ void HoughAccumulator::setResolution(double theta_step_deg, double rho_step_px) 
   }
 }
 
-bool HoughAccumulator::allowAvx2(bool allow) {
+bool HoughAccumulator::cpuHasAvx2() {
 #if ADES_HOUGH_AVX2
-  avx2_ = allow && __builtin_cpu_supports("avx2");
+  return __builtin_cpu_supports("avx2");
 #else
-  (void)allow;
+  return false;
 #endif
+}
+
+bool HoughAccumulator::allowAvx2(bool allow) {
+  avx2_ = allow && cpuHasAvx2();
   return avx2_;
 }
 
@@ -204,8 +208,12 @@ __attribute__((target("avx2"))) void binsAvx2(const float* xs, const float* ys, 
 HoughPeak HoughAccumulator::voteBest(cv::Size view_size) {
   const int num_theta = sizeRho(view_size);
   const int n = static_cast<int>(xs_.size());
-  if (n == 0) return {-rho_offset_ * rho_step_px_, 0.0, 0};  // bestLine() of an empty grid
-  constexpr int kLanes = 8;                                  // int16 lanes of a 128-bit vector
+  if (n == 0) return {-rho_offset_ * rho_step_px_, 0.0, 0};   // bestLine() of an empty grid
+  if (num_rho_ + 16 > std::numeric_limits<int16_t>::max()) {  // bins beyond int16 (fine rho)
+    vote(view_size);
+    return bestLine();
+  }
+  constexpr int kLanes = 8;  // int16 lanes of a 128-bit vector
   // Consecutive points (neighbours in a row) often hit the same bin: alternating them over
   // kSubRows copies of the row breaks the store-to-load chain of their increments.
   constexpr int kSubRows = 4;
@@ -266,8 +274,15 @@ HoughPeak HoughAccumulator::voteBest(cv::Size view_size) {
         }
       }
     }
-    for (int k = 0; k < kSubRows; ++k)
-      std::memset(row + k * stride + r0, 0, sizeof(int16_t) * (r1 - r0));
+    // Cleared inline (a memset call per row costs more than these few vectors).
+    for (int k = 0; k < kSubRows; ++k) {
+      int16_t* sub = row + k * stride;
+#if CV_SIMD128
+      for (r = r0; r < r1; r += kLanes) cv::v_store(sub + r, cv::v_setzero_s16());
+#else
+      std::fill(sub + r0, sub + r1, int16_t{0});
+#endif
+    }
   };
   computeBins(0);
   int lo_prev = 0, hi_prev = 0;

@@ -66,13 +66,14 @@ class HoughAccumulator {
   std::vector<int> bins_;         // per-point bin for one theta
   std::vector<int16_t> acc_;      // [theta][rho]
   std::vector<uint16_t> bins16_;  // voteBest(): per-point bin for one theta
-  std::vector<int16_t> row_;      // voteBest(): kSubRows interleaved rows of one theta
+  std::vector<int16_t> row_;      // voteBest(): a ring of theta rows, each in kSubRows copies
   /// Sizes num_rho_ and rho_offset_ for a view; returns the number of thetas.
   int sizeRho(cv::Size view_size);
   int num_rho_ = 0;
   int rho_offset_ = 0;  // bin of rho = 0
   std::vector<HoughPeak> peaks_;
-  bool avx2_ = allowAvx2(true);  // voteBest() runs binsAvx2()
+  static bool cpuHasAvx2();
+  bool avx2_ = cpuHasAvx2();  // voteBest() runs binsAvx2()
 };
 
 }  // namespace ades::pipeline

@@ -181,6 +181,25 @@ TEST(HoughAccumulator, ViewsAndOddSizesMatchReference) {
   }
 }
 
+TEST(HoughAccumulator, OtherResolutionsMatchTheFullAccumulator) {
+  std::mt19937 rng(5);
+  std::bernoulli_distribution on(0.1);
+  cv::Mat img(42, 128, CV_8UC1);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) img.at<uchar>(y, x) = on(rng) ? 255 : 0;
+  // 0.005 px puts the rho bins beyond int16: voteBest() falls back to the full accumulator.
+  for (double rho : {0.5, 1.0, 2.0, 0.005}) {
+    for (double theta : {0.5, 1.0, 3.0}) {
+      HoughAccumulator h;
+      h.setResolution(theta, rho);
+      h.collectPoints(img);
+      h.vote(img.size());
+      const HoughPeak full = h.bestLine();
+      expectSamePeak(h.voteBest(img.size()), full, cv::format("theta %g rho %g", theta, rho));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ades::pipeline
 
