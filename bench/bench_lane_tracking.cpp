@@ -26,19 +26,34 @@ const std::vector<std::vector<PolarLine>>& plainDetections() {
   return dets;
 }
 
-void BM_LanesMhtHmm(benchmark::State& state) {
+void runMhtHmm(benchmark::State& state, const ades::pipeline::MhtParams& p, bool curves) {
   cv::setNumThreads(1);
   const auto& frames = ades::bench::plainScene().frames;
-  auto det = ades::pipeline::makeMhtDetector();
+  auto det = ades::pipeline::makeMhtDetector(p);
   auto tracker = ades::pipeline::makeHmmTracker();
   size_t i = 0, tracks = 0;
+  const cv::Size size = frames.front().size();
   for (auto _ : state) {
     auto r = det->detect(frames[i++ % frames.size()]);
     auto t = tracker->update(r.lanes);
     tracks += t.size();
     benchmark::DoNotOptimize(t);
+    if (curves) {
+      // The output `ades run` scores as lanes.tracked: reported tracks with their curves.
+      auto poly = ades::pipeline::trackedLanePolylines(ades::pipeline::reportedTracks(t), r, size);
+      benchmark::DoNotOptimize(poly);
+    }
   }
   state.counters["tracks_per_frame"] = double(tracks) / double(state.iterations());
+}
+
+/// The thesis' MHT (Table 3.2 remap, lines) and HMM: the issue-6 speed target.
+void BM_LanesMhtHmm(benchmark::State& state) {
+  runMhtHmm(state, {}, false);
+}
+/// robustMhtParams() + HMM + curve output: what `ades run` ships as lanes.tracked.
+void BM_LanesMhtRobustHmm(benchmark::State& state) {
+  runMhtHmm(state, ades::pipeline::robustMhtParams(), true);
 }
 
 void runTracker(benchmark::State& state, LaneTracker& tracker) {
@@ -64,6 +79,10 @@ void BM_LaneTrackerKalmanUpdate(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_LanesMhtHmm)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_LanesMhtRobustHmm)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
