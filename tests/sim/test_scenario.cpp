@@ -102,7 +102,7 @@ TEST(DefaultScenario, LoadsWithTheDocumentedValues) {
 
 TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
-  ASSERT_EQ(sc.expectations.size(), 9u);
+  ASSERT_EQ(sc.expectations.size(), 12u);
   EXPECT_EQ(sc.expectations[2].metric, "signs_gt.views_counted");
   // The issue-4 sign targets: TPR floors per shape and a false-positive ceiling.
   EXPECT_EQ(sc.expectations[3].metric, "signs.circle.tpr");
@@ -115,6 +115,11 @@ TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   // Issue 5: classification error ceilings for the default model.
   EXPECT_EQ(sc.expectations[8].metric, "classification.overall.error_rate");
   EXPECT_DOUBLE_EQ(sc.expectations[8].max, 0.10);
+  // Issue 6: the tracked lanes by TuSimple and CULane rules.
+  EXPECT_EQ(sc.expectations[9].metric, "lanes.tusimple.accuracy");
+  EXPECT_DOUBLE_EQ(sc.expectations[9].min, 0.95);
+  EXPECT_EQ(sc.expectations[10].metric, "lanes.culane.f1");
+  EXPECT_EQ(sc.expectations[11].metric, "lanes.lateral_error_m.20m.median");
   EXPECT_EQ(sc.expectations[0].metric, "lanes.mht.recall");
   EXPECT_DOUBLE_EQ(sc.expectations[0].min, 0.95);
   EXPECT_TRUE(std::isinf(sc.expectations[0].max));
