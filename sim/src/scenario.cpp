@@ -4,6 +4,7 @@
 
 #include "ades/sim/sign_catalog.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -232,8 +233,10 @@ const std::vector<std::string> kExpectKeys = {"min", "max"};
 const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate", "osm"};
 const std::vector<std::string> kNetgenerateKeys = {"type", "options"};
 const std::vector<std::string> kNetgenerateTypes = {"grid", "spider", "rand"};
-const std::vector<std::string> kEgoKeys = {"route", "depart_speed_mps", "max_speed_mps",
-                                           "depart_pos_m", "depart_lane"};
+const std::vector<std::string> kEgoKeys = {"route",        "depart_speed_mps", "max_speed_mps",
+                                           "depart_pos_m", "depart_lane",      "maneuvers"};
+const std::vector<std::string> kManeuverKeys = {"at_s",    "change_lane", "speed_mps",
+                                                "drift_m", "duration_s",  "accel_duration_s"};
 const std::vector<std::string> kCameraKeys = {
     "resolution", "hfov_deg", "mount_height_m", "pitch_deg", "forward_offset_m", "lateral_offset_m",
     "k1",         "k2"};
@@ -339,6 +342,83 @@ NetworkSpec readNetwork(const Reader& rd, const Entry& e) {
   return net;
 }
 
+std::vector<Entry> listItems(const Reader& rd, const Entry& e, const std::string& expected);
+
+/// `ego.maneuvers`: a list of maps, each `at_s` plus exactly one action. Checked here: types,
+/// ranges, the action's own options, and that no lane change leads right of lane 0 (the lane
+/// count of the network is checked when the world is built, sim::checkEgoManeuvers()).
+std::vector<EgoManeuver> readManeuvers(const Reader& rd, const Entry& e, const EgoSpec& ego) {
+  const Reporter& rep = rd.reporter();
+  struct Read {
+    EgoManeuver m;
+    Entry action;  ///< the action's entry, for the lane check below
+  };
+  std::vector<Read> items;
+  for (const Entry& item : listItems(rd, e, "a list of manoeuvres (maps)")) {
+    const MapView m = rd.map(item, kManeuverKeys);
+    EgoManeuver mv;
+    const YAML::Mark mark = item.value.Mark();
+    mv.line = mark.line + 1;
+    mv.column = mark.column + 1;
+    const Entry at = m.require("at_s");
+    mv.at_s = rd.number(at, Range{0.0, 3600.0});
+    if (!items.empty() && mv.at_s < items.back().m.at_s) {
+      rep.failValue(at, "expected a number >= the previous manoeuvre's at_s (" +
+                            formatNumber(items.back().m.at_s) + "): list them in time order");
+    }
+    std::vector<Entry> actions;
+    for (const char* a : {"change_lane", "speed_mps", "drift_m"}) {
+      if (auto v = m.get(a)) actions.push_back(*v);
+    }
+    if (actions.size() != 1) {
+      const std::string what = "expected exactly one action of: change_lane, speed_mps, drift_m";
+      if (actions.size() > 1) {
+        rep.failAt(actions[1].key, actions[1].path,
+                   what + ", but '" + actions[0].key.Scalar() + "' is given too");
+      }
+      rep.failAt(item.value, item.path, what);
+    }
+    const Entry& action = actions.front();
+    const std::string name = action.key.Scalar();
+    // Options that belong to another action are errors at their key, not silently ignored.
+    const auto only_for = [&](const char* key, const std::vector<std::string>& owners) {
+      const auto v = m.get(key);
+      if (!v || std::find(owners.begin(), owners.end(), name) != owners.end()) return;
+      rep.failAt(v->key, v->path, std::string("only allowed with ") + join(owners));
+    };
+    only_for("duration_s", {"change_lane", "drift_m"});
+    only_for("accel_duration_s", {"speed_mps"});
+    if (name == "change_lane") {
+      mv.action = EgoManeuver::Action::kChangeLane;
+      const std::string side = rd.string(action, "left or right");
+      if (side != "left" && side != "right") rep.failValue(action, "expected left or right");
+      mv.lane_delta = side == "left" ? 1 : -1;
+    } else if (name == "speed_mps") {
+      mv.action = EgoManeuver::Action::kSpeed;
+      mv.speed_mps = rd.number(action, Range{0.0, ego.max_speed_mps});
+    } else {
+      mv.action = EgoManeuver::Action::kDrift;
+      mv.drift_m = rd.number(action, Range{-1.0, 1.0});
+    }
+    if (auto v = m.get("duration_s")) mv.duration_s = rd.number(*v, Range{0.0, 30.0, true, false});
+    if (auto v = m.get("accel_duration_s")) mv.accel_duration_s = rd.number(*v, Range{0.0, 60.0});
+    items.push_back({mv, action});
+  }
+  std::vector<EgoManeuver> out;
+  int lane = ego.depart_lane;
+  for (const Read& r : items) {
+    if (r.m.action == EgoManeuver::Action::kChangeLane) {
+      lane += r.m.lane_delta;
+      if (lane < 0) {
+        rep.failValue(r.action, "no lane to the right: the ego would be in lane " +
+                                    std::to_string(lane) + " (0 is the rightmost lane)");
+      }
+    }
+    out.push_back(r.m);
+  }
+  return out;
+}
+
 EgoSpec readEgo(const Reader& rd, const Entry& e) {
   const Reporter& rep = rd.reporter();
   const MapView m = rd.map(e, kEgoKeys);
@@ -365,6 +445,7 @@ EgoSpec readEgo(const Reader& rd, const Entry& e) {
   }
   if (auto v = m.get("depart_pos_m")) ego.depart_pos_m = rd.number(*v, Range{0.0, kInf});
   if (auto v = m.get("depart_lane")) ego.depart_lane = static_cast<int>(rd.integer(*v, 0, INT_MAX));
+  if (auto v = m.get("maneuvers")) ego.maneuvers = readManeuvers(rd, *v, ego);
   return ego;
 }
 

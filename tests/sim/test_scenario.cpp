@@ -428,6 +428,42 @@ TEST(LoadScenario, OptionalKeysTakeTheirDefaults) {
   EXPECT_EQ(sc.sensor.jpeg_quality, 0);
 }
 
+TEST(LoadScenario, EgoManeuversEveryActionWithAndWithoutOptions) {
+  const Scenario sc = loadScenario(good("maneuvers"));
+  using A = EgoManeuver::Action;
+  const std::vector<EgoManeuver>& m = sc.ego.maneuvers;
+  ASSERT_EQ(m.size(), 7u);
+  // In file order, with their positions.
+  EXPECT_EQ(m[0].action, A::kSpeed);
+  EXPECT_DOUBLE_EQ(m[0].at_s, 0.0);
+  EXPECT_DOUBLE_EQ(m[0].speed_mps, 10.0);
+  EXPECT_DOUBLE_EQ(m[0].accel_duration_s, 0.0);
+  EXPECT_EQ(m[0].line, 11);
+  EXPECT_EQ(m[0].column, 7);
+  EXPECT_EQ(m[1].action, A::kChangeLane);
+  EXPECT_DOUBLE_EQ(m[1].at_s, 1.5);
+  EXPECT_EQ(m[1].lane_delta, 1);
+  EXPECT_DOUBLE_EQ(m[1].duration_s, 3.0);  // the default
+  EXPECT_EQ(m[2].action, A::kChangeLane);
+  EXPECT_EQ(m[2].lane_delta, -1);
+  EXPECT_DOUBLE_EQ(m[2].duration_s, 4.5);
+  EXPECT_EQ(m[3].action, A::kDrift);
+  EXPECT_DOUBLE_EQ(m[3].at_s, 6.0);  // equal times keep file order
+  EXPECT_DOUBLE_EQ(m[3].drift_m, -0.4);
+  EXPECT_DOUBLE_EQ(m[3].duration_s, 3.0);
+  EXPECT_EQ(m[4].action, A::kDrift);
+  EXPECT_DOUBLE_EQ(m[4].drift_m, 0.25);
+  EXPECT_DOUBLE_EQ(m[4].duration_s, 2.0);
+  EXPECT_EQ(m[4].line, 15);
+  EXPECT_EQ(m[4].column, 7);
+  EXPECT_EQ(m[5].action, A::kSpeed);
+  EXPECT_DOUBLE_EQ(m[5].speed_mps, 15.0);  // max_speed_mps itself is allowed
+  EXPECT_DOUBLE_EQ(m[5].accel_duration_s, 3.0);
+  EXPECT_EQ(m[6].lane_delta, -1);  // back to lane 0: allowed
+  // No manoeuvres by default.
+  EXPECT_TRUE(loadScenario(good("minimal")).ego.maneuvers.empty());
+}
+
 TEST(LoadScenario, ScatterWithoutMixWeighsTheFourFamiliesEqually) {
   const std::string path =
       writeTemp("scatter_default.yaml", "name: s\nseed: 1\nduration_s: 5\nnetwork: {net: " + kData +
@@ -743,6 +779,29 @@ const std::vector<BadCase> kBadCases = {
     {"sensor_jpeg_quality", 10, 17, "sensor.jpeg_quality", "expected an integer in [0, 100]"},
     {"sensor_tau_zero", 9, 52, "sensor.auto_exposure_tau_s", "expected a number in (0, 10]"},
     {"sensor_gain", 10, 9, "sensor.gain", "expected a number in [0.1, 16]"},
+    // Ego manoeuvres: errors carry the item index.
+    {"maneuver_bad_side", 12, 30, "ego.maneuvers[2].change_lane", "expected left or right"},
+    {"maneuver_two_actions", 10, 36, "ego.maneuvers[0].speed_mps",
+     "expected exactly one action of: change_lane, speed_mps, drift_m, but 'change_lane' is "
+     "given too"},
+    {"maneuver_no_action", 10, 7, "ego.maneuvers[0]",
+     "expected exactly one action of: change_lane, speed_mps, drift_m"},
+    {"maneuver_unknown_key", 10, 31, "ego.maneuvers[0].duratoin_s",
+     "unknown key 'duratoin_s'; expected one of: at_s, change_lane, speed_mps, drift_m, "
+     "duration_s, accel_duration_s"},
+    {"maneuver_option_of_other_action", 10, 31, "ego.maneuvers[0].duration_s",
+     "only allowed with change_lane, drift_m"},
+    {"maneuver_speed_above_max", 11, 28, "ego.maneuvers[0].speed_mps",
+     "expected a number in [0, 13.89]"},
+    {"maneuver_right_of_lane_0", 12, 30, "ego.maneuvers[1].change_lane",
+     "no lane to the right: the ego would be in lane -1 (0 is the rightmost lane)"},
+    {"maneuver_time_order", 11, 14, "ego.maneuvers[1].at_s",
+     "expected a number >= the previous manoeuvre's at_s (4): list them in time order"},
+    {"maneuver_missing_at", 10, 7, "ego.maneuvers[0].at_s", "missing required key 'at_s'"},
+    {"maneuvers_not_a_list", 9, 14, "ego.maneuvers", "expected a list of manoeuvres (maps)"},
+    {"maneuver_drift_range", 10, 26, "ego.maneuvers[0].drift_m", "expected a number in [-1, 1]"},
+    {"maneuver_zero_duration", 12, 19, "ego.maneuvers[0].duration_s",
+     "expected a number in (0, 30]"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(kBadCases),

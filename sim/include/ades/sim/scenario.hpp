@@ -25,12 +25,35 @@ struct NetworkSpec {
   std::string osm_file;  ///< kOsm: absolute path of an OpenStreetMap XML file (.osm)
 };
 
+/// One commanded ego manoeuvre (`ego.maneuvers[i]`), executed by SumoSession at a fixed time.
+struct EgoManeuver {
+  enum class Action {
+    kChangeLane,  ///< to the neighbouring lane, lane_delta +1 (left) or -1 (right)
+    kSpeed,       ///< to a new speed, held from then on
+    kDrift,       ///< a slow sideways drift to lateral offset drift_m inside the lane
+  };
+  Action action = Action::kChangeLane;
+  double at_s = 0.0;   ///< s after frame 0 (the first step the ego is on the road)
+  int lane_delta = 0;  ///< kChangeLane: +1 = one lane to the left, -1 = one lane to the right
+  /// s, kChangeLane: time from leaving the lane centre to reaching the new one; kDrift: time to
+  /// reach drift_m (both move at constant lateral speed)
+  double duration_s = 3.0;
+  double speed_mps = 0.0;         ///< m/s, kSpeed: the new speed, <= EgoSpec::max_speed_mps
+  double accel_duration_s = 0.0;  ///< s, kSpeed: linear ramp time; 0 = the driver's own accel
+  double drift_m = 0.0;           ///< m, kDrift: target offset from the lane centre, + left
+  int line = 0;                   ///< position of the item in the scenario file
+  int column = 0;
+};
+
 struct EgoSpec {
   std::vector<std::string> route;  ///< edge ids, in driving order
   double depart_speed_mps = 0.0;   ///< m/s
   double max_speed_mps = 13.89;    ///< m/s
   double depart_pos_m = 0.0;       ///< m along the first edge
   int depart_lane = 0;             ///< lane index on the first edge, 0 = rightmost
+  /// Commanded manoeuvres in file order, at_s non-decreasing. Empty: the ego keeps its lane
+  /// and the lane's speed as it always did.
+  std::vector<EgoManeuver> maneuvers;
 };
 
 /// A regression threshold on one metrics.json value (dotted path), checked after a run.

@@ -1,0 +1,12 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]
+  maneuvers:
+    - {at_s: 1, change_lane: left}
+    - {at_s: 2, speed_mps: 8}
+    - {at_s: 3, change_lane: up}

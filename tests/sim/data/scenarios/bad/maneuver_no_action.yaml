@@ -1,0 +1,10 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]
+  maneuvers:
+    - {at_s: 1, duration_s: 2}
