@@ -33,14 +33,17 @@ ScenarioWorld::ScenarioWorld(const sim::Scenario& scenario)
   so.net_file = sim::buildNetwork(sc.network, files_->dir.string(), sc.seed);
   so.seed = sc.seed;
   so.step_length_s = sc.sumo_step_s;
+  so.continuous_lane_changes = sim::usesContinuousLaneChanges(sc.ego);
   session_ = std::make_unique<sim::SumoSession>(so);
+  net_ = session_->network();
+  // The manoeuvres against the network before the ego drives (lane counts, lane widths).
+  sim::checkEgoManeuvers(net_, sc);
   session_->addEgo(sc.ego);
   for (int i = 0; i < 1000 && !session_->egoActive(); ++i)
     session_->stepTo(session_->time() + sc.sumo_step_s);
   if (!session_->egoActive()) throw sim::SumoError("the ego vehicle could not be inserted");
   t0_ = session_->time();
 
-  net_ = session_->network();
   signs_ = sim::placeSigns(net_, sc);
   scenery_ = sim::generateScenery(net_, sc, signs_);
   session_->addTraffic(sc.traffic, sc.seed);

@@ -67,6 +67,79 @@ constexpr double kTopUpEgoClearanceM = 100.0;
 
 enum class EgoState { kNone, kAdded, kInserted };
 
+// Ego manoeuvres (EgoSpec::maneuvers):
+// - Times: each manoeuvre is a command at a fixed SUMO millisecond, t0 + round(at_s x 1000), t0
+//   being the first step the ego is on the road (ScenarioWorld's frame 0). stepTo() stops at
+//   those milliseconds like at the traffic top-ups, so the commands land in the same step
+//   however the caller slices time.
+// - change_lane: SUMO's continuous lane-change model (--lanechange.duration, see
+//   SumoOptions::continuous_lane_changes) moves the ego sideways at its maximum lateral speed,
+//   set to (width of both lanes) / 2 / duration_s just before Vehicle::changeLane(target,
+//   duration_s), so the centre-to-centre move takes duration_s at constant lateral speed; SUMO
+//   switches lane_index / lane_id when the centre crosses the boundary and reports the offset
+//   from the lane the ego is on (e.g. +1.75 -> -1.75 m at the crossing on 3.5 m lanes).
+//   Without that model SUMO would jump to the next lane in one 1 ms step.
+// - Lane-change mode kEgoManeuverLaneChangeMode: strategic changes only where the route needs
+//   them and never against a command (bits 0-1 = 01), no cooperative, speed-gain or keep-right
+//   changes (bits 2-7 = 0), commands respect the gaps of other vehicles (bits 8-9 = 10). So the
+//   keep-right rule never takes the ego back after a change to the left.
+// - speed_mps: Vehicle::slowDown(speed, accel_duration_s) (a linear ramp), then
+//   Vehicle::setSpeed(speed) when the ramp ends so the speed holds; with accel_duration_s 0
+//   only setSpeed (the driver's own acceleration limits).
+// - drift_m: not SUMO's sublane model. Measured with SUMO 1.15 (--lateral-resolution 0.25):
+//   changeSublane() drifts, but a lane change then ends 0.85 m off the new lane's centre
+//   (lateral alignment), and the model changes how all traffic moves. Instead the session
+//   adds a lateral offset of its own: piecewise linear in SUMO time, from the offset in force
+//   when the drift starts to drift_m over duration_s, then held (a later drift_m: 0 comes
+//   back). egoPose() shifts x, y by it along the left normal of the heading and adds it to
+//   lateral_offset_m. It is a pure function of SUMO time: deterministic. SUMO itself keeps the
+//   ego on the lane centre (other vehicles do not see the drift, which stays inside the lane;
+//   checkEgoManeuvers() bounds it by the lane width).
+constexpr int kEgoManeuverLaneChangeMode = 0b10'0000'0001;
+
+/// One command of the ego's plan.
+struct EgoEvent {
+  enum class Kind { kChangeLane, kSlowDown, kSetSpeed };
+  Kind kind = Kind::kChangeLane;
+  long long rel_ms = 0;  ///< ms after t0
+  EgoManeuver maneuver;
+  size_t index = 0;  ///< in EgoSpec::maneuvers, for messages
+};
+
+/// One drift: the session's own lateral offset goes from from_m to to_m over [start, end].
+struct DriftSegment {
+  long long start_ms = 0;  ///< ms after t0
+  long long end_ms = 0;    ///< ms after t0, >= start_ms
+  double from_m = 0.0;     ///< m, + left
+  double to_m = 0.0;       ///< m, + left
+};
+
+struct EgoPlan {
+  std::vector<EgoEvent> events;  ///< sorted by rel_ms (stable)
+  size_t next = 0;               ///< first event not yet run
+  std::vector<DriftSegment> drifts;
+  long long t0_ms = -1;  ///< SUMO ms of the first step the ego is on the road; -1 before
+};
+
+/// m, the drift offset at rel_ms after t0: the latest drift started by then decides.
+double driftAt(const std::vector<DriftSegment>& drifts, long long rel_ms) {
+  double off = 0.0;
+  for (const DriftSegment& d : drifts) {
+    if (rel_ms < d.start_ms) break;
+    if (rel_ms >= d.end_ms || d.end_ms == d.start_ms) {
+      off = d.to_m;
+    } else {
+      off = d.from_m + (d.to_m - d.from_m) * static_cast<double>(rel_ms - d.start_ms) /
+                           static_cast<double>(d.end_ms - d.start_ms);
+    }
+  }
+  return off;
+}
+
+long long toMs(double s) {
+  return std::llround(s * 1000.0);
+}
+
 /// Fixed look of one traffic vehicle.
 struct TrafficLook {
   bool truck = false;
@@ -101,7 +174,9 @@ struct TrafficState {
 struct SessionState {
   std::string net_file;
   std::uint32_t sumo_seed = 1;
+  bool continuous_lane_changes = false;  ///< SumoOptions::continuous_lane_changes
   EgoState ego = EgoState::kNone;
+  EgoPlan plan;
   TrafficState traffic;
   /// Per vehicle id; filled on insertion (or on first sight for vehicles SUMO brought itself),
   /// pruned at top-ups. vehicles() is const but this is a cache of fixed per-id data.
@@ -550,7 +625,118 @@ long long topUpTraffic(TrafficState& t) {
   return missing;
 }
 
+std::string describe(const EgoEvent& e) {
+  const EgoManeuver& m = e.maneuver;
+  std::string what = "ego.maneuvers[" + std::to_string(e.index) + "] (";
+  switch (m.action) {
+    case EgoManeuver::Action::kChangeLane:
+      what += std::string("change_lane ") + (m.lane_delta > 0 ? "left" : "right");
+      break;
+    case EgoManeuver::Action::kSpeed:
+      what += "speed_mps " + number(m.speed_mps);
+      break;
+    case EgoManeuver::Action::kDrift:
+      what += "drift_m " + number(m.drift_m);
+      break;
+  }
+  return what + " at " + number(m.at_s) + " s)";
+}
+
+void runEgoEvent(const EgoEvent& e) {
+  const EgoManeuver& m = e.maneuver;
+  switch (e.kind) {
+    case EgoEvent::Kind::kChangeLane: {
+      const std::string road = libsumo::Vehicle::getRoadID(kEgoId);
+      if (road.empty() || isInternal(road)) {
+        throw SumoError(describe(e) + ": the ego is inside a junction ('" + road +
+                        "'), where it cannot change lanes");
+      }
+      const int lanes = libsumo::Edge::getLaneNumber(road);
+      const int from = libsumo::Vehicle::getLaneIndex(kEgoId);
+      const int to = from + m.lane_delta;
+      if (to < 0 || to >= lanes) {
+        throw SumoError(describe(e) + ": edge '" + road + "' has no lane to the " +
+                        (m.lane_delta > 0 ? "left" : "right") + " of the ego's lane " +
+                        std::to_string(from) + " (" + std::to_string(lanes) + " lanes)");
+      }
+      const double centres_m = 0.5 * (libsumo::Lane::getWidth(road + "_" + std::to_string(from)) +
+                                      libsumo::Lane::getWidth(road + "_" + std::to_string(to)));
+      libsumo::Vehicle::setMaxSpeedLat(kEgoId, centres_m / m.duration_s);
+      libsumo::Vehicle::changeLane(kEgoId, to, m.duration_s);
+      break;
+    }
+    case EgoEvent::Kind::kSlowDown:
+      libsumo::Vehicle::slowDown(kEgoId, m.speed_mps, m.accel_duration_s);
+      break;
+    case EgoEvent::Kind::kSetSpeed:
+      libsumo::Vehicle::setSpeed(kEgoId, m.speed_mps);
+      break;
+  }
+}
+
+/// Runs the plan's commands due at SUMO time now_ms (ms). Skipped once the ego has left.
+void runDueEgoEvents(long long now_ms) {
+  EgoPlan& plan = g_state.plan;
+  if (plan.t0_ms < 0) return;
+  while (plan.next < plan.events.size() && plan.t0_ms + plan.events[plan.next].rel_ms <= now_ms) {
+    const EgoEvent& e = plan.events[plan.next++];
+    if (egoInNetwork()) runEgoEvent(e);
+  }
+}
+
+/// SUMO ms of the plan's next command, or LLONG_MAX.
+long long nextEgoEventMs() {
+  const EgoPlan& plan = g_state.plan;
+  if (plan.t0_ms < 0 || plan.next >= plan.events.size()) {
+    return std::numeric_limits<long long>::max();
+  }
+  return plan.t0_ms + plan.events[plan.next].rel_ms;
+}
+
+EgoPlan makePlan(const EgoSpec& ego) {
+  EgoPlan plan;
+  for (size_t i = 0; i < ego.maneuvers.size(); ++i) {
+    const EgoManeuver& m = ego.maneuvers[i];
+    const long long at = toMs(m.at_s);
+    switch (m.action) {
+      case EgoManeuver::Action::kChangeLane:
+        plan.events.push_back({EgoEvent::Kind::kChangeLane, at, m, i});
+        break;
+      case EgoManeuver::Action::kSpeed:
+        if (m.accel_duration_s > 0) {
+          plan.events.push_back({EgoEvent::Kind::kSlowDown, at, m, i});
+          plan.events.push_back({EgoEvent::Kind::kSetSpeed, at + toMs(m.accel_duration_s), m, i});
+        } else {
+          plan.events.push_back({EgoEvent::Kind::kSetSpeed, at, m, i});
+        }
+        break;
+      case EgoManeuver::Action::kDrift: {
+        DriftSegment d;
+        d.start_ms = at;
+        d.end_ms = at + toMs(m.duration_s);
+        d.from_m = driftAt(plan.drifts, at);
+        d.to_m = m.drift_m;
+        // Keep the segments sorted by start (the loader sorts manoeuvres by at_s already).
+        plan.drifts.push_back(d);
+        break;
+      }
+    }
+  }
+  std::stable_sort(plan.events.begin(), plan.events.end(),
+                   [](const EgoEvent& a, const EgoEvent& b) { return a.rel_ms < b.rel_ms; });
+  std::stable_sort(
+      plan.drifts.begin(), plan.drifts.end(),
+      [](const DriftSegment& a, const DriftSegment& b) { return a.start_ms < b.start_ms; });
+  return plan;
+}
+
 }  // namespace
+
+bool usesContinuousLaneChanges(const EgoSpec& ego) {
+  return std::any_of(ego.maneuvers.begin(), ego.maneuvers.end(), [](const EgoManeuver& m) {
+    return m.action == EgoManeuver::Action::kChangeLane;
+  });
+}
 
 SumoSession::SumoSession(const SumoOptions& options) {
   bool expected = false;
@@ -575,6 +761,9 @@ SumoSession::SumoSession(const SumoOptions& options) {
                                      "0",
                                      "--no-step-log",
                                      "--no-warnings"};
+    if (options.continuous_lane_changes) {
+      args.insert(args.end(), {"--lanechange.duration", number(kTrafficLaneChangeS)});
+    }
     args.insert(args.end(), options.extra_args.begin(), options.extra_args.end());
 
     StderrCapture capture;
@@ -602,6 +791,7 @@ SumoSession::SumoSession(const SumoOptions& options) {
     g_state = SessionState{};
     g_state.net_file = options.net_file;
     g_state.sumo_seed = options.seed;
+    g_state.continuous_lane_changes = options.continuous_lane_changes;
   } catch (...) {
     g_session_live.store(false);
     throw;
@@ -627,6 +817,20 @@ void SumoSession::addEgo(const EgoSpec& ego) {
   if (!(ego.depart_speed_mps >= 0) || ego.depart_speed_mps > ego.max_speed_mps) {
     throw SumoError("addEgo: depart speed " + number(ego.depart_speed_mps) +
                     " m/s is not within [0, max speed " + number(ego.max_speed_mps) + "]");
+  }
+  if (usesContinuousLaneChanges(ego) && !g_state.continuous_lane_changes) {
+    throw SumoError(
+        "addEgo: change_lane manoeuvres need SumoOptions::continuous_lane_changes (without it "
+        "SUMO moves a vehicle to the next lane in one step)");
+  }
+  for (const EgoManeuver& m : ego.maneuvers) {
+    const bool lateral = m.action != EgoManeuver::Action::kSpeed;
+    if (!(m.at_s >= 0) || !std::isfinite(m.at_s) || (lateral && !(m.duration_s > 0)) ||
+        !(m.accel_duration_s >= 0) || !(m.speed_mps >= 0) || m.speed_mps > ego.max_speed_mps ||
+        (m.action == EgoManeuver::Action::kChangeLane && std::abs(m.lane_delta) != 1)) {
+      throw SumoError("addEgo: an ego manoeuvre at " + number(m.at_s) +
+                      " s is out of range (see the scenario loader's checks)");
+    }
   }
   guarded("addEgo", [&] {
     const std::vector<std::string> edge_list = libsumo::Edge::getIDList();
@@ -687,7 +891,11 @@ void SumoSession::addEgo(const EgoSpec& ego) {
     libsumo::Vehicle::add(kEgoId, kEgoRoute, kEgoType, "now", std::to_string(ego.depart_lane),
                           number(ego.depart_pos_m), number(ego.depart_speed_mps));
     libsumo::Vehicle::setMaxSpeed(kEgoId, ego.max_speed_mps);
+    if (!ego.maneuvers.empty()) {
+      libsumo::Vehicle::setLaneChangeMode(kEgoId, kEgoManeuverLaneChangeMode);
+    }
   });
+  g_state.plan = makePlan(ego);
   g_state.ego = EgoState::kAdded;
 }
 
@@ -713,6 +921,7 @@ void SumoSession::stepTo(double t_s) {
     const std::string captured = capture.finish();
     if (guarded(what, [] { return egoInNetwork(); })) {
       g_state.ego = EgoState::kInserted;
+      g_state.plan.t0_ms = guarded(what, [] { return libsumo::Simulation::getCurrentTime(); });
     } else {
       const std::vector<std::string> pending =
           guarded(what, [] { return libsumo::Simulation::getPendingVehicles(); });
@@ -727,8 +936,9 @@ void SumoSession::stepTo(double t_s) {
     TrafficState& traffic = g_state.traffic;
     for (;;) {
       const long long now = libsumo::Simulation::getCurrentTime();
+      runDueEgoEvents(now);
       if (now >= target_ms) break;
-      long long until = target_ms;
+      long long until = std::min(target_ms, nextEgoEventMs());
       if (traffic.enabled) {
         // Top-ups happen at fixed SUMO times (whole seconds, and the first step after
         // addTraffic), however the caller slices time: same seed, same traffic.
@@ -779,6 +989,14 @@ VehiclePose SumoSession::egoPose() const {
     pose.lane_id = libsumo::Vehicle::getLaneID(kEgoId);
     pose.lane_index = pose.lane_id.empty() ? -1 : libsumo::Vehicle::getLaneIndex(kEgoId);
     pose.lateral_offset_m = libsumo::Vehicle::getLateralLanePosition(kEgoId);
+    const EgoPlan& plan = g_state.plan;
+    if (!plan.drifts.empty() && plan.t0_ms >= 0) {
+      const double drift_m =
+          driftAt(plan.drifts, libsumo::Simulation::getCurrentTime() - plan.t0_ms);
+      pose.x_m -= std::sin(pose.heading_rad) * drift_m;
+      pose.y_m += std::cos(pose.heading_rad) * drift_m;
+      pose.lateral_offset_m += drift_m;
+    }
     return pose;
   });
 }

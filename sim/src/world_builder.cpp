@@ -948,4 +948,42 @@ Scenery generateScenery(const RoadNetwork& net, const Scenario& sc,
   return out;
 }
 
+void checkEgoManeuvers(const RoadNetwork& net, const Scenario& sc) {
+  const EgoSpec& ego = sc.ego;
+  int lanes = -1;  // the route's common lane count, -1 if unknown, 0 if it differs
+  double narrowest_m = std::numeric_limits<double>::infinity();
+  for (const std::string& id : ego.route) {
+    const EdgeGeometry* e = net.findEdge(id);
+    if (e == nullptr) return;  // SumoSession::addEgo reports unknown edges
+    const int n = static_cast<int>(e->lanes.size());
+    lanes = lanes < 0 || lanes == n ? n : 0;
+    for (const int k : e->lanes) {
+      narrowest_m = std::min(narrowest_m, net.lanes[static_cast<std::size_t>(k)].width_m);
+    }
+  }
+  int lane = ego.depart_lane;
+  for (std::size_t i = 0; i < ego.maneuvers.size(); ++i) {
+    const EgoManeuver& m = ego.maneuvers[i];
+    const std::string field = "ego.maneuvers[" + std::to_string(i) + "]";
+    if (m.action == EgoManeuver::Action::kChangeLane && lanes > 0) {
+      lane += m.lane_delta;
+      if (lane >= lanes) {
+        throw ScenarioError(sc.source_file, m.line, m.column, field + ".change_lane",
+                            "no lane to the left: the route's edges have " + std::to_string(lanes) +
+                                " lanes, the ego would be in lane " + std::to_string(lane) +
+                                " (0 is the rightmost lane)");
+      }
+    }
+    if (m.action == EgoManeuver::Action::kDrift && std::isfinite(narrowest_m)) {
+      const double limit = narrowest_m / 2 - kEgoWidthM / 2;
+      if (std::abs(m.drift_m) > limit + 1e-9) {
+        std::ostringstream os;
+        os << "expected a number in [" << -limit << ", " << limit << "]: the ego (" << kEgoWidthM
+           << " m wide) must stay inside the route's narrowest lane (" << narrowest_m << " m)";
+        throw ScenarioError(sc.source_file, m.line, m.column, field + ".drift_m", os.str());
+      }
+    }
+  }
+}
+
 }  // namespace ades::sim

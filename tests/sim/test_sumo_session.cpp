@@ -370,6 +370,215 @@ TEST(SumoSession, DepartLaneSelectsTheLane) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Ego manoeuvres
+
+EgoManeuver changeLane(double at_s, int delta, double duration_s) {
+  EgoManeuver m;
+  m.action = EgoManeuver::Action::kChangeLane;
+  m.at_s = at_s;
+  m.lane_delta = delta;
+  m.duration_s = duration_s;
+  return m;
+}
+
+EgoManeuver drift(double at_s, double drift_m, double duration_s) {
+  EgoManeuver m;
+  m.action = EgoManeuver::Action::kDrift;
+  m.at_s = at_s;
+  m.drift_m = drift_m;
+  m.duration_s = duration_s;
+  return m;
+}
+
+EgoManeuver speed(double at_s, double speed_mps, double accel_duration_s) {
+  EgoManeuver m;
+  m.action = EgoManeuver::Action::kSpeed;
+  m.at_s = at_s;
+  m.speed_mps = speed_mps;
+  m.accel_duration_s = accel_duration_s;
+  return m;
+}
+
+SumoOptions continuous(const Net& net) {
+  SumoOptions o = net.options();
+  o.continuous_lane_changes = true;
+  return o;
+}
+
+/// Poses every frame from the ego's first step on the road (t0) until t0 + seconds.
+std::vector<VehiclePose> drive(SumoSession& sumo, double seconds) {
+  sumo.stepTo(0.001);
+  EXPECT_TRUE(sumo.egoActive());
+  const double t0 = sumo.time();
+  std::vector<VehiclePose> out;
+  for (long k = 0; k * kFrame <= seconds + 1e-9; ++k) {
+    sumo.stepTo(t0 + k * kFrame);
+    out.push_back(sumo.egoPose());
+  }
+  return out;
+}
+
+TEST(SumoSession, LaneChangeLeftAndBackFollowsLaneAndOffset) {
+  const Net net("oneway2");  // E0: lane 0 at y = -5.25, lane 1 at y = -1.75, 3.5 m wide
+  SumoSession sumo(continuous(net));
+  EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0);
+  e.maneuvers = {changeLane(1.0, +1, 2.0), changeLane(6.0, -1, 3.5)};
+  sumo.addEgo(e);
+  const std::vector<VehiclePose> poses = drive(sumo, 11.0);
+  const double t0 = poses.front().time_s;
+  int switches = 0;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const VehiclePose& p = poses[k];
+    const double t = p.time_s - t0;
+    if (k > 0 && p.lane_index != poses[k - 1].lane_index) ++switches;
+    // Where the ego should be: a constant lateral speed of 3.5 m / duration in each change.
+    double y = -5.25;
+    if (t >= 1.0 && t < 3.0) y = -5.25 + 3.5 * (t - 1.0) / 2.0;
+    if (t >= 3.0 && t < 6.0) y = -1.75;
+    if (t >= 6.0 && t < 9.5) y = -1.75 - 3.5 * (t - 6.0) / 3.5;
+    EXPECT_NEAR(p.y_m, y, 0.02) << "t " << t;
+    // The lane is the one under the ego's centre, the offset measured from its centre.
+    const int lane = p.y_m < -3.5 ? 0 : 1;
+    if (std::abs(p.y_m + 3.5) > 0.02) {
+      EXPECT_EQ(p.lane_index, lane) << "t " << t;
+      EXPECT_EQ(p.lane_id, "E0_" + std::to_string(lane)) << "t " << t;
+    }
+    EXPECT_NEAR(p.lateral_offset_m, p.y_m - (p.lane_index == 0 ? -5.25 : -1.75), 1e-6) << "t " << t;
+  }
+  EXPECT_EQ(switches, 2);
+  // Nothing took the ego back to the right between the changes (SUMO's keep-right rule would).
+  for (const VehiclePose& p : poses) {
+    const double t = p.time_s - t0;
+    if (t > 3.05 && t < 6.0) {
+      EXPECT_EQ(p.lane_index, 1) << "t " << t;
+    }
+  }
+}
+
+TEST(SumoSession, ACommandedChangeIsNotUndoneByTheKeepRightRule) {
+  // With SUMO's default lane-change mode the ego is back in lane 0 about 7 s after a change
+  // to the left (keep right, measured); with the session's mode it stays.
+  const Net net("oneway2");
+  SumoSession sumo(continuous(net));
+  EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0);
+  e.maneuvers = {changeLane(1.0, +1, 2.0)};
+  sumo.addEgo(e);
+  const std::vector<VehiclePose> poses = drive(sumo, 20.0);
+  const double t0 = poses.front().time_s;
+  for (const VehiclePose& p : poses) {
+    const double t = p.time_s - t0;
+    if (t > 3.05) {
+      ASSERT_EQ(p.lane_index, 1) << "t " << t;
+      EXPECT_NEAR(p.y_m, -1.75, 1e-6) << "t " << t;
+    }
+  }
+}
+
+TEST(SumoSession, ManeuversLandOnTheSameStepHoweverTimeIsSliced) {
+  const Net net("oneway2");
+  EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0);
+  e.maneuvers = {changeLane(0.5, +1, 1.7), drift(1.234, -0.5, 0.8), speed(2.0, 6.0, 1.5)};
+  VehiclePose by_frames, at_once;
+  {
+    SumoSession sumo(continuous(net));
+    sumo.addEgo(e);
+    by_frames = drive(sumo, 120 * kFrame).back();
+  }
+  {
+    SumoSession sumo(continuous(net));
+    sumo.addEgo(e);
+    sumo.stepTo(0.001);
+    const double t0 = sumo.time();
+    sumo.stepTo(t0 + 1.3);
+    sumo.stepTo(t0 + 120 * kFrame);
+    at_once = sumo.egoPose();
+  }
+  EXPECT_EQ(by_frames.time_s, at_once.time_s);
+  EXPECT_EQ(by_frames.x_m, at_once.x_m);
+  EXPECT_EQ(by_frames.y_m, at_once.y_m);
+  EXPECT_EQ(by_frames.speed_mps, at_once.speed_mps);
+  EXPECT_EQ(by_frames.lateral_offset_m, at_once.lateral_offset_m);
+  EXPECT_EQ(by_frames.lane_index, 1);
+}
+
+TEST(SumoSession, DriftMovesTheEgoInsideItsLane) {
+  const Net net("oneway2");
+  SumoSession sumo(net.options());  // no lane change: no continuous model needed
+  EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0);
+  e.maneuvers = {drift(1.0, 0.6, 2.0), drift(5.0, 0.0, 1.0)};
+  sumo.addEgo(e);
+  const std::vector<VehiclePose> poses = drive(sumo, 7.0);
+  const double t0 = poses.front().time_s;
+  for (const VehiclePose& p : poses) {
+    const double t = p.time_s - t0;
+    double off = 0.0;
+    if (t >= 1.0 && t < 3.0) off = 0.6 * (t - 1.0) / 2.0;
+    if (t >= 3.0 && t < 5.0) off = 0.6;
+    if (t >= 5.0 && t < 6.0) off = 0.6 * (1.0 - (t - 5.0));
+    EXPECT_NEAR(p.lateral_offset_m, off, 0.002) << "t " << t;
+    EXPECT_NEAR(p.y_m, -5.25 + off, 0.002) << "t " << t;
+    EXPECT_EQ(p.lane_index, 0) << "t " << t;
+    EXPECT_NEAR(p.heading_rad, 0.0, 1e-9);
+  }
+}
+
+TEST(SumoSession, SpeedChangesRampAndHold) {
+  const Net net("oneway2");
+  SumoSession sumo(net.options());
+  EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0);
+  e.maneuvers = {speed(1.0, 5.0, 2.0), speed(6.0, 8.0, 0.0)};
+  sumo.addEgo(e);
+  const std::vector<VehiclePose> poses = drive(sumo, 12.0);
+  const double t0 = poses.front().time_s;
+  for (const VehiclePose& p : poses) {
+    const double t = p.time_s - t0;
+    if (t < 0.99) {
+      EXPECT_NEAR(p.speed_mps, 10.0, 1e-6) << "t " << t;
+    }
+    if (t > 1.0 && t < 3.0) {
+      EXPECT_NEAR(p.speed_mps, 10.0 - 2.5 * (t - 1.0), 0.05) << "t " << t;
+    }
+    if (t > 3.05 && t < 6.0) {
+      EXPECT_NEAR(p.speed_mps, 5.0, 1e-6) << "t " << t;
+    }
+    // setSpeed without a ramp: the driver's own acceleration (2.6 m/s^2 default), then held.
+    if (t > 8.0) {
+      EXPECT_NEAR(p.speed_mps, 8.0, 1e-6) << "t " << t;
+    }
+  }
+}
+
+TEST(SumoSession, ManeuverErrorsAreSumoErrors) {
+  const Net net("oneway2");
+  {
+    // A change to a lane that does not exist: reported when it is due.
+    SumoSession sumo(continuous(net));
+    EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0, 1);
+    e.maneuvers = {changeLane(0.5, +1, 2.0)};
+    sumo.addEgo(e);
+    sumo.stepTo(0.3);
+    try {
+      sumo.stepTo(1.0);
+      FAIL() << "no exception";
+    } catch (const SumoError& x) {
+      expectContains(x.what(), "ego.maneuvers[0] (change_lane left at 0.5 s)");
+      expectContains(x.what(), "edge 'E0' has no lane to the left of the ego's lane 1 (2 lanes)");
+    }
+  }
+  {
+    SumoSession sumo(net.options());
+    EgoSpec e = ego({"E0"}, 20.0, 10.0, 10.0);
+    e.maneuvers = {changeLane(0.5, +1, 2.0)};
+    try {
+      sumo.addEgo(e);
+      FAIL() << "no exception";
+    } catch (const SumoError& x) {
+      expectContains(x.what(), "continuous_lane_changes");
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Failures: SumoError with SUMO's message, and the process carries on
 
 TEST(SumoSession, MissingNetFileIsSumoError) {

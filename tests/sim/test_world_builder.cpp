@@ -1072,8 +1072,10 @@ TEST_P(LibraryScenario, NetworkBuildsRouteDrivesAndWorldKeepsClear) {
   opt.net_file = net_file;
   opt.seed = sc.seed;
   opt.step_length_s = std::max(sc.sumo_step_s, 0.01);  // the route check needs no 1 ms steps
+  opt.continuous_lane_changes = usesContinuousLaneChanges(sc.ego);
   SumoSession sumo(opt);
   const RoadNetwork net = sumo.network();
+  checkEgoManeuvers(net, sc);
   for (const std::string& id : sc.ego.route) {
     const EdgeGeometry* e = net.findEdge(id);
     ASSERT_NE(e, nullptr) << "route edge " << id;
@@ -1105,6 +1107,67 @@ TEST_P(LibraryScenario, NetworkBuildsRouteDrivesAndWorldKeepsClear) {
 
 INSTANTIATE_TEST_SUITE_P(Library, LibraryScenario, testing::ValuesIn(libraryScenarios()),
                          [](const testing::TestParamInfo<std::string>& i) { return i.param; });
+
+// ---------------------------------------------------------------------------------------------
+// Ego manoeuvres against the network
+
+EgoManeuver maneuver(EgoManeuver::Action a, double at_s, int line) {
+  EgoManeuver m;
+  m.action = a;
+  m.at_s = at_s;
+  m.line = line;
+  m.column = 7;
+  return m;
+}
+
+TEST(CheckEgoManeuvers, LaneChangesMustStayOnTheRoutesLanes) {
+  const RoadNetwork net = straightRoad(2000.0, 2);
+  Scenario sc = baseScenario();
+  EgoManeuver left = maneuver(EgoManeuver::Action::kChangeLane, 1.0, 11);
+  left.lane_delta = 1;
+  EgoManeuver right = left;
+  right.lane_delta = -1;
+  right.line = 12;
+  sc.ego.maneuvers = {left, right, left};
+  EXPECT_NO_THROW(checkEgoManeuvers(net, sc));
+  sc.ego.maneuvers = {left, left};
+  sc.ego.maneuvers[1].line = 12;
+  try {
+    checkEgoManeuvers(net, sc);
+    FAIL() << "a change into a third lane of a two-lane road was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), sc.source_file);
+    EXPECT_EQ(e.line(), 12);
+    EXPECT_EQ(e.column(), 7);
+    EXPECT_EQ(e.field(), "ego.maneuvers[1].change_lane");
+    EXPECT_NE(std::string(e.what()).find("the route's edges have 2 lanes, the ego would be in "
+                                         "lane 2"),
+              std::string::npos)
+        << e.what();
+  }
+  // From lane 1 a single change to the left is already too many.
+  sc.ego.depart_lane = 1;
+  sc.ego.maneuvers = {left};
+  EXPECT_THROW(checkEgoManeuvers(net, sc), ScenarioError);
+}
+
+TEST(CheckEgoManeuvers, DriftKeepsTheEgoInsideTheNarrowestLane) {
+  const RoadNetwork net = straightRoad(2000.0, 1);  // 3.5 m lanes: |drift| <= 0.85 m
+  Scenario sc = baseScenario();
+  EgoManeuver d = maneuver(EgoManeuver::Action::kDrift, 2.0, 11);
+  d.drift_m = -0.85;
+  sc.ego.maneuvers = {d};
+  EXPECT_NO_THROW(checkEgoManeuvers(net, sc));
+  sc.ego.maneuvers[0].drift_m = 0.9;
+  try {
+    checkEgoManeuvers(net, sc);
+    FAIL() << "a drift beyond the lane was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "ego.maneuvers[0].drift_m");
+    EXPECT_NE(std::string(e.what()).find("expected a number in [-0.85, 0.85]"), std::string::npos)
+        << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace ades::sim

@@ -18,4 +18,14 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sce
 Scenery generateScenery(const RoadNetwork& net, const Scenario& scenario,
                         const std::vector<SignInstance>& signs);
 
+/// m, the ego's body width assumed by checkEgoManeuvers() (SUMO's default car).
+inline constexpr double kEgoWidthM = 1.8;
+
+/// The ego manoeuvres against the network, before driving: when every edge of the ego route
+/// has the same number of lanes, no change_lane may lead past the leftmost lane (otherwise
+/// SumoSession reports it when the change is due); a drift must keep the ego's body inside the
+/// narrowest lane of the route (|drift_m| <= width / 2 - kEgoWidthM / 2). Throws ScenarioError
+/// at the manoeuvre's line, field ego.maneuvers[i].change_lane or .drift_m.
+void checkEgoManeuvers(const RoadNetwork& net, const Scenario& scenario);
+
 }  // namespace ades::sim
