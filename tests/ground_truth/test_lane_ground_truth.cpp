@@ -89,6 +89,39 @@ TEST(LaneGroundTruth, OppositeDirectionSwapsCentreSide) {
   EXPECT_TRUE(own_edge->ego_right);
 }
 
+TEST(LaneGroundTruth, RolesFollowTheEgoLaneThroughALaneChange) {
+  // A change from E0_0 to E0_1 on a 2+2 road: the dashed line between them, E0:1, is the ego
+  // lane's left boundary before the change and its right boundary after it; the sides switch
+  // when the pose's lane does (SUMO switches it when the ego's centre crosses the line).
+  const auto net = testing::straightFourLaneRoad();
+  sim::PinholeCamera cam;
+  struct Step {
+    double y;          // m, ego position
+    const char* lane;  // the pose's lane
+    const char* left;  // expected ego_left boundary
+    const char* right;
+  };
+  for (const Step& s :
+       {Step{-5.25, "E0_0", "E0:1", "E0:0"}, Step{-3.6, "E0_0", "E0:1", "E0:0"},
+        Step{-3.4, "E0_1", "-E0:2", "E0:1"}, Step{-1.75, "E0_1", "-E0:2", "E0:1"}}) {
+    const auto ego = poseAt(100, s.y, 0.0, s.lane);
+    cam.setVehiclePose(ego);
+    const auto gt = computeLaneGroundTruth(net, cam, ego);
+    std::string left, right;
+    int bounding = 0;
+    for (const auto& g : gt) {
+      if (g.ego_left) left += g.boundary_id;
+      if (g.ego_right) right += g.boundary_id;
+      bounding += g.bounds_ego;
+    }
+    EXPECT_EQ(left, s.left) << "y " << s.y;
+    EXPECT_EQ(right, s.right) << "y " << s.y;
+    EXPECT_EQ(bounding, 2) << "y " << s.y;
+    ASSERT_NE(byId(gt, "E0:1"), nullptr) << "y " << s.y;
+    EXPECT_EQ(byId(gt, "E0:1")->type, sim::MarkingType::kDashed);
+  }
+}
+
 TEST(LaneGroundTruth, NothingBehindOrBesideTheCamera) {
   const auto net = testing::straightTwoWayRoad(3.5, 200.0);
   sim::PinholeCamera cam;
