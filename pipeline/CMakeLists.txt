@@ -14,6 +14,7 @@ add_library(ades_pipeline
   src/sign_svm.cpp
   src/sign_model.cpp
   src/lane_tracking.cpp
+  src/lane_roles.cpp
   src/lane_peers.cpp
 )
 add_library(ades::pipeline ALIAS ades_pipeline)

@@ -10,7 +10,7 @@ ades_add_test(test_usurf SOURCES test_usurf.cpp LIBS ades::pipeline opencv_imgpr
 ades_add_test(test_sign_classification
   SOURCES test_sign_features.cpp test_sign_nn.cpp test_sign_svm.cpp test_sign_model.cpp
   LIBS ades::pipeline opencv_imgproc)
-ades_add_test(test_lane_tracking SOURCES test_lane_tracking.cpp LIBS ades::pipeline opencv_imgproc)
+ades_add_test(test_lane_tracking SOURCES test_lane_tracking.cpp test_lane_roles.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_lane_peers SOURCES test_lane_peers.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_lane_robust SOURCES test_lane_robust.cpp LIBS ades::pipeline opencv_imgproc)
 ades_add_test(test_hough_accumulator SOURCES test_hough_accumulator.cpp LIBS ades::pipeline opencv_imgproc)
