@@ -305,7 +305,17 @@ class HmmTrackFilter final : public TrackFilter {
   }
 
   void correct(const PolarLine& det) override {
-    const Branch b = onBranch(normalizeLine(det), theta_u_);
+    Branch b = onBranch(normalizeLine(det), theta_u_);
+    if (b.rho < 0) {
+      // The line went through the reference point (a marking passing under the camera in a
+      // lane change): on this branch its r is now negative, which the r-HMM (states 0..282)
+      // would clamp to 0 until the track lost the line. Continue on the other branch,
+      // (r, theta) == (-r, theta + 180), where r is positive again. The theta-HMM is modulo
+      // 180 and does not change; the r posterior, concentrated near r = 0 where this happens,
+      // is kept as it is (its mirror image about 0 holds the same states).
+      theta_u_ += 180.0;
+      b = {-b.rho, b.theta + 180.0};
+    }
     if (p_->adaptive_emission) {
       const double rho = std::clamp(b.rho, 0.0, double(kHmmRStates - 1));
       adapt_theta_.add(theta_, wrap180(b.theta - theta_u_), theta_.variance());

@@ -300,6 +300,38 @@ TEST(LaneTracker, NearVerticalLaneAcrossThetaWrap) {
   }
 }
 
+TEST(LaneTracker, MarkingPassingThroughTheReferencePointKeepsItsTrack) {
+  // A lane change: the crossed marking passes under the camera, through the reference point.
+  // On the track's branch r runs from +60 through 0 to -60 px (1.5 px a frame) while theta
+  // turns from 165 to 195 deg (unwrapped); detections come normalised (theta in [0, 180)), so
+  // they switch from (r > 0, theta < 180) to (r < 0, theta < 180) and then to (r > 0, small
+  // theta). The r-HMM has states 0..282 only: the track must change branch when r goes through
+  // 0 instead of holding r at 0 and losing the line once it is 30 px (the gate) away.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto* make : {+[]() { return makeHmmTracker(); }, +[]() { return makeKalmanTracker(); }}) {
+    auto tr = make();
+    std::set<int> ids;
+    double worst_r = 0.0, worst_theta = 0.0;
+    const int frames = 81;
+    for (int t = 0; t < frames; ++t) {
+      const double a = double(t) / (frames - 1);
+      const PolarLine truth{60.0 - 120.0 * a, 165.0 + 30.0 * a, 80.0};
+      const PolarLine d = normalizeLine({truth.r + n(rng), truth.theta_deg + 0.5 * n(rng), 80});
+      const auto out = tr->update({d});
+      ASSERT_EQ(out.size(), 1u) << tr->name() << " frame " << t;
+      ids.insert(out[0].id);
+      if (t >= 10) {
+        worst_r = std::max(worst_r, polarDelta(out[0].line, truth).dr_px);
+        worst_theta = std::max(worst_theta, polarDelta(out[0].line, truth).dtheta_deg);
+      }
+    }
+    EXPECT_EQ(ids, std::set<int>{0}) << tr->name();
+    EXPECT_LT(worst_r, 8.0) << tr->name();
+    EXPECT_LT(worst_theta, 3.0) << tr->name();
+  }
+}
+
 TEST(LaneTracker, AdaptiveEmissionSmoothsMoreUnderHeavyNoise) {
   // Detection noise 5 px / 4 deg, well above the thesis' emission sigma of 2: the on-the-fly
   // emission (Section 6) learns a wider sigma and smooths more.

@@ -28,9 +28,11 @@
 /// the line written on that branch ((r, theta) == (-r, theta - 180)), so a near-vertical lane
 /// whose theta alternates 179.6 / 0.4 keeps a continuous r instead of flipping between -r and r.
 /// At birth the branch is chosen so that r >= 0. The r-HMM covers the thesis' range [0, 282]:
-/// an observation outside it is clamped to the nearest end state (a marking passing through the
-/// reference point, e.g. under the camera during a lane change, is held at r = 0 by the HMM;
-/// the Kalman tracker has no such limit).
+/// an observation above it is clamped to the end state. A marking passing through the
+/// reference point (under the camera during a lane change) makes r negative on the track's
+/// branch: the track then moves to the other branch, where r is positive again (ours; before
+/// that the HMM held such a track at r = 0 until it lost the line; the Kalman tracker has no
+/// such limit).
 #include <memory>
 #include <string>
 #include <vector>
