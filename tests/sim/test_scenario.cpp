@@ -167,16 +167,17 @@ std::vector<std::string> libraryScenarios() {
 
 TEST(ScenarioLibrary, HoldsTheAgreedScenariosWithinTheTimeBudget) {
   const std::vector<std::string> expected = {
-      "curve_day", "dusk",        "fog",          "night",        "osm_town", "overcast",
-      "rain",      "red_clutter", "shadows_noon", "straight_day", "tunnel",   "urban_grid_traffic"};
+      "curve_day",         "dusk", "fog",         "lane_change",  "night",        "osm_town",
+      "overcast",          "rain", "red_clutter", "shadows_noon", "straight_day", "tunnel",
+      "urban_grid_traffic"};
   EXPECT_EQ(libraryScenarios(), expected);
   // The suite drives every scenario fully, at 29.97 frames/s and 5-10 ms a frame: keep the
-  // library to about 5 min of driving.
+  // library to about 6 min of driving (325 s before lane_change's 20 s).
   double total_s = 0.0;
   for (const std::string& name : libraryScenarios()) {
     total_s += loadScenario(kScenarios + "/" + name + ".yaml").duration_s;
   }
-  EXPECT_LE(total_s, 330.0);
+  EXPECT_LE(total_s, 350.0);
 }
 
 class LibraryFile : public testing::TestWithParam<std::string> {};
