@@ -4,6 +4,9 @@ add_dependencies(test_cli ades)
 
 ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABELS scenario)
 
+# The lane-change identity test: lane_change.yaml through the MHT + HMM, frame by frame.
+ades_add_test(test_lane_change SOURCES test_lane_change.cpp LIBS ades::harness LABELS scenario)
+
 ades_add_test(test_world SOURCES test_world.cpp LIBS ades::harness opencv_imgproc)
 
 ades_add_test(test_detect SOURCES test_detect.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
