@@ -425,6 +425,7 @@ class ManagedTracker final : public LaneTracker {
   ManagedTracker(std::string name, TrackManagementParams p, FilterFactory make)
       : name_(std::move(name)), p_(p), make_(std::move(make)) {
     CV_Assert(p_.max_misses >= 1 && p_.gate_r_px > 0 && p_.gate_theta_deg > 0);
+    CV_Assert(p_.gate_growth_r_px >= 0 && p_.gate_growth_theta_deg >= 0);
   }
 
   std::vector<TrackedLane> update(const std::vector<PolarLine>& detections) override {
@@ -439,8 +440,14 @@ class ManagedTracker final : public LaneTracker {
     for (int ti = 0; ti < static_cast<int>(tracks_.size()); ++ti) {
       for (int di = 0; di < static_cast<int>(detections.size()); ++di) {
         const PolarDelta d = polarDelta(tracks_[ti].lane.line, detections[di]);
-        if (d.dtheta_deg > p_.gate_theta_deg || d.dr_px > p_.gate_r_px) continue;
-        pairs_.push_back({d.dtheta_deg / p_.gate_theta_deg + d.dr_px / p_.gate_r_px, ti, di});
+        const int m = tracks_[ti].lane.misses;
+        const double gt = p_.gate_theta_deg + m * p_.gate_growth_theta_deg;
+        const double gr = p_.gate_r_px + m * p_.gate_growth_r_px;
+        if (d.dtheta_deg > gt || d.dr_px > gr) continue;
+        const int tier = p_.mature_hits > 0 && tracks_[ti].lane.hits < p_.mature_hits ? 1 : 0;
+        // Within the gates each term is at most 1: the tier offset of 2 ranks every mature pair
+        // first.
+        pairs_.push_back({2.0 * tier + d.dtheta_deg / gt + d.dr_px / gr, ti, di});
       }
     }
     std::sort(pairs_.begin(), pairs_.end(), [](const auto& a, const auto& b) {

@@ -4,8 +4,9 @@
 // the ego lane's left boundary before a change to the left, its right boundary after it (and
 // back for the change to the right), in the tracker's output (egoLaneRoles()) as in the ground
 // truth (LaneBoundaryGt::ego_left / ego_right). Labelled "scenario" (a full drive, about 8 s).
-// The identity part fails with the default MHT + HMM and is disabled: see the comment above
-// DISABLED_CrossedLineKeepsOneTrackThroughEachChange for what was measured.
+// The pipeline is the one `ades run` ships as lanes.tracked: robustMhtParams(), the HMM tracker
+// and reportedTracks(); the comment above CrossedLineKeepsOneTrackThroughEachChange says what
+// the thesis' MHT alone does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -53,11 +54,13 @@ int nearestTrack(const pipeline::PolarLine& gt, const std::vector<pipeline::Trac
   return best;
 }
 
-/// Drives the whole scenario through ScenarioWorld, the default MHT and the default HMM tracker,
-/// frame by frame as `ades run` does (render, ID pass, output stage, ground truth, detection).
+/// Drives the whole scenario through ScenarioWorld, the robust MHT, the default HMM tracker and
+/// its report rule, frame by frame as `ades run` does (render, ID pass, output stage, ground
+/// truth, detection).
 std::vector<FrameTrace> drive(const sim::Scenario& sc) {
   ScenarioWorld world(sc);
-  const std::unique_ptr<pipeline::LaneDetector> mht = pipeline::makeMhtDetector();
+  const std::unique_ptr<pipeline::LaneDetector> mht =
+      pipeline::makeMhtDetector(pipeline::robustMhtParams());
   const pipeline::HmmTrackerParams hp;
   const std::unique_ptr<pipeline::LaneTracker> hmm = pipeline::makeHmmTracker(hp);
   const long frames = std::lround(sc.duration_s * pipeline::kFrameRateHz);
@@ -73,7 +76,8 @@ std::vector<FrameTrace> drive(const sim::Scenario& sc) {
     const auto gt = ground_truth::computeLaneGroundTruth(world.network(), world.camera(),
                                                          world.egoPose(), ids, sc.markings);
     const pipeline::LaneResult det = mht->detect(frame);
-    const std::vector<pipeline::TrackedLane> tracks = hmm->update(det.lanes);
+    const std::vector<pipeline::TrackedLane> tracks =
+        pipeline::reportedTracks(hmm->update(det.lanes));
     for (const auto& g : gt) {
       f.track_of[g.boundary_id] = nearestTrack(g.line, tracks, hp.tracks);
       if (g.ego_left) f.gt_left = g.boundary_id;
@@ -333,31 +337,25 @@ TEST(LaneChange, GroundTruthAndTrackRolesSwapAtEachChange) {
   }
 }
 
-// (a) The identity of the crossed line. Disabled because the default MHT + HMM fail it, which
-// this test was written to find out (run it with --gtest_also_run_disabled_tests). Measured on
-// lane_change.yaml (frame = 1/29.97 s):
+// (a) The identity of the crossed line, measured on lane_change.yaml (frame = 1/29.97 s):
 // - In straight driving one track follows the (long-dashed) line for the whole stretch
-//   between the changes (the same id from the end of the first change to the second).
-// - The change to the left, 3-6 s: the MHT returns no line near the crossed one in frames
-//   132-136 (t 4.40-4.54 s, the line right under the camera; the third of its max_lanes = 3
-//   slots holds a spurious near-horizontal line at r 106 px, theta 99.6 deg). The HMM track
-//   dies after its 5th miss (max_misses); kept alive longer it would not help: meanwhile the
-//   line moves about 5 px a frame in r (-36 -> -63 px), the HMM's prediction is its last
-//   estimate (the thesis' model has no velocity), already 9 px behind, so the next detection
-//   is 36 px from it, outside the 30 px gate: a new track at 4.57 s. Again in frames 148-153
-//   (theta 14 -> 25 deg, against the 10 deg gate): a third track at 5.14 s.
-// - The change to the right, 14.5-17.5 s: one reassignment, at 16.32 s.
-// - The Kalman tracker (constant velocity) on the same detections keeps the line through the
-//   change to the right but not through the change to the left. max_misses 8, 12 or 60, or an
-//   HMM transition sigma of 4-6 states, do not help either.
-// - With robustMhtParams() (what lanes.tracked uses) instead of the default MHT, the change to
-//   the right keeps one track; the change to the left still gets a new one, at 4.40 s.
+//   between the changes.
+// - The change to the left, 3-6 s, as first written (the thesis' MHT, the HMM with fixed
+//   gates, every live track): the line, right under the camera, moves about 5 px a frame in r;
+//   the thesis' HMM has no velocity and lags it by 9 px or more, so after a missed frame or
+//   two the next detection is outside the 30 px / 10 deg gates, founds a new track, and that
+//   newborn, being nearer, wins the following detections: new ids at 4.57 and 5.14 s.
+// - What keeps one identity (all ours, in TrackManagementParams): gates that widen by 8 px /
+//   3 deg per consecutive miss, established tracks (3 hits) associated before newborn ones,
+//   and reportedTracks() (2 hits, at most 2 misses) so a one-frame newborn is not shown. With
+//   these and robustMhtParams() both changes keep one track (this test). With the thesis' MHT
+//   (max_lanes 3, a spurious near-horizontal line takes the third slot) the change to the left
+//   still gets new ids at 4.60 and 5.17 s.
 // - With the standard dashes (3 m / 5 m) the MHT sees the line in 32 % of the frames, and for
 //   43-46 consecutive frames around each crossing not at all.
-// (b) and (c) hold (the test above), and the checks fail on a reassigned identity
-// (LaneChangeChecks; by hand: the Kalman run, which passes the change to the right, fails it
-// when the tracker is reset at 16 s).
-TEST(LaneChange, DISABLED_CrossedLineKeepsOneTrackThroughEachChange) {
+// The checks fail on a reassigned identity (LaneChangeChecks; by hand: resetting the tracker
+// at frame 150 fails this test at 5.04 s).
+TEST(LaneChange, CrossedLineKeepsOneTrackThroughEachChange) {
   const sim::Scenario sc = laneChangeScenario();
   const std::vector<FrameTrace> trace = drive(sc);
   for (const LaneChangeWindow& w : laneChanges(sc)) {

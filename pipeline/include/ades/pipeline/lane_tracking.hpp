@@ -129,6 +129,16 @@ struct TrackManagementParams {
   double gate_r_px = 30.0;  ///< px, polarDelta gate
   /// A track dies when it has missed this many consecutive frames (it survives k - 1).
   int max_misses = 5;
+  /// Per consecutive miss, the gates widen by these (px, deg): the thesis' HMM predicts a lane
+  /// where it last saw it (no velocity), so after a few missed frames a marking that moves, as
+  /// the crossed line does during a lane change (about 5 px a frame), is further away than one
+  /// frame's gate.
+  double gate_growth_r_px = 8.0;
+  double gate_growth_theta_deg = 3.0;
+  /// Tracks with at least this many hits are associated first (then the rest, each tier best
+  /// pairs first): a detection the established track just missed founds a newborn track, which
+  /// would otherwise win the next frame's detection by being nearer. 0: one tier.
+  int mature_hits = 3;
 };
 
 /// Section 3.1.3 / 3.2.1 / Tables 3.3-3.4, plus the Section 6 future-work option.
