@@ -547,7 +547,8 @@ std::vector<TrackedLane> reportedTracks(const std::vector<TrackedLane>& tracks,
 
 std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<TrackedLane>& tracks,
                                                            const LaneResult& detections,
-                                                           cv::Size frame, int roi_rows) {
+                                                           cv::Size frame, int roi_rows,
+                                                           bool apply_smoothing) {
   CV_Assert(frame.width > 0 && frame.height > 0 && roi_rows > 0 && roi_rows <= frame.height);
   const PolarFrame ref = thesisReference(frame.width, frame.height);
   std::vector<std::vector<cv::Point2d>> out;
@@ -562,10 +563,12 @@ std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<Tra
       continue;
     }
     std::vector<cv::Point2d> poly = detections.polylines[d];
-    for (cv::Point2d& q : poly) {
-      const double shift =
-          columnAtRow(t.line, ref, q.y) - columnAtRow(detections.lanes[d], ref, q.y);
-      if (std::isfinite(shift)) q.x += shift;
+    if (apply_smoothing) {
+      for (cv::Point2d& q : poly) {
+        const double shift =
+            columnAtRow(t.line, ref, q.y) - columnAtRow(detections.lanes[d], ref, q.y);
+        if (std::isfinite(shift)) q.x += shift;
+      }
     }
     out.push_back(std::move(poly));
   }

@@ -146,7 +146,12 @@ TEST(TrackedLanePolylines, ShiftsTheDetectedCurveByTheSmoothing) {
   tr.updated_this_frame = true;
   tr.detection = 0;
   tr.line = lineThroughPixels({303, kRoiTop - 0.5}, {423, kH - 0.5}, g);  // 3 px to the right
-  const auto out = trackedLanePolylines({tr}, det, {kW, kH});
+  // By default the detection's curve as it is; with apply_smoothing shifted by the tracker.
+  const auto plain = trackedLanePolylines({tr}, det, {kW, kH});
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(plain[0].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(plain[0][i], det.polylines[0][i]);
+  const auto out = trackedLanePolylines({tr}, det, {kW, kH}, kLaneRoiRows, true);
   ASSERT_EQ(out.size(), 1u);
   ASSERT_EQ(out[0].size(), 3u);
   for (size_t i = 0; i < 3; ++i) {

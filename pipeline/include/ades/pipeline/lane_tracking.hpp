@@ -205,16 +205,19 @@ std::vector<TrackedLane> reportedTracks(const std::vector<TrackedLane>& tracks,
                                         const TrackReportParams& p = {});
 
 /// Curve-aware output of a tracker (ours, image px, near to far, one per track in `tracks`
-/// order). A track updated this frame takes its detection's polyline (`detections.polylines`,
-/// the LaneResult whose `lanes` were passed to update()) shifted along each row by the
-/// smoothing: x_tracked_line(v) - x_detected_line(v). So the detector's bends survive and the
-/// tracker's correction of the straight part applies. A coasting track, or a detection without
-/// a polyline, gives its line clipped to the ROI (linePolyline()). Empty polylines (a line
-/// outside the ROI) are kept, so indices match `tracks`.
+/// order). A track updated this frame shows its detection's polyline (`detections.polylines`,
+/// the LaneResult whose `lanes` were passed to update()); with apply_smoothing, shifted along
+/// each row by the tracker's correction, x_tracked_line(v) - x_detected_line(v). Off by
+/// default: on a bend the thesis' HMM (no velocity) lags the lane's (r, theta), and the shift
+/// bends the curve away from the marking (curve_day, robust MHT + HMM: CULane F1 0.72 with the
+/// shift, 0.89 without; straight_day 0.980 either way). A coasting track, or a detection
+/// without a polyline, gives its line clipped to the ROI (linePolyline()). Empty polylines (a
+/// line outside the ROI) are kept, so indices match `tracks`.
 std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<TrackedLane>& tracks,
                                                            const LaneResult& detections,
                                                            cv::Size frame,
-                                                           int roi_rows = kLaneRoiRows);
+                                                           int roi_rows = kLaneRoiRows,
+                                                           bool apply_smoothing = false);
 
 /// Frame-to-frame jitter of one lane's sequence: mean over consecutive pairs of the
 /// polarDelta() components.
