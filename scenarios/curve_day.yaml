@@ -37,7 +37,7 @@ expect:
   signs.circle.tpr: {min: 0.88}
   signs.triangle.tpr: {min: 0.86}
   # Tracked lanes (lanes.tracked_method: the MHT with the issue-6 options, then the HMM), by
-  # TuSimple and CULane rules: measured 0.920 / 0.894, lateral error at 20 m median 0.019 m.
+  # TuSimple and CULane rules: measured 0.920 / 0.931, lateral error at 20 m median 0.021 m.
   lanes.tusimple.accuracy: {min: 0.87}
-  lanes.culane.f1: {min: 0.85}
+  lanes.culane.f1: {min: 0.88}
   lanes.lateral_error_m.20m.median: {max: 0.05}

@@ -50,7 +50,7 @@ expect:
   # GA sign detector (ades run, signs.*): guard 10% under 0.970.
   signs.circle.tpr: {min: 0.87}
   # Tracked lanes (lanes.tracked_method: the MHT with the issue-6 options, then the HMM), by
-  # TuSimple and CULane rules: measured 0.851 / 0.871, lateral error at 20 m median 0.023 m.
+  # TuSimple and CULane rules: measured 0.846 / 0.871, lateral error at 20 m median 0.023 m.
   lanes.tusimple.accuracy: {min: 0.80}
   lanes.culane.f1: {min: 0.82}
   lanes.lateral_error_m.20m.median: {max: 0.05}

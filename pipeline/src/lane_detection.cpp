@@ -179,13 +179,14 @@ bool clipToGreyPath(const cv::Mat& bgr, const cv::Point2d& from, cv::Point2d& to
 /// extend_polylines of MhtParams: near end to v_bottom, far end to v_top (each stopped on a
 /// coloured occluder, see clipToGreyPath).
 void extendPolyline(std::vector<cv::Point2d>& poly, const cv::Mat& bgr, double v_top,
-                    double v_bottom, int max_spread, int max_off) {
+                    double v_bottom, int max_spread, int max_off, double far_max_rows) {
   if (poly.size() < 2) return;
   cv::Point2d q;
   if (poly.front().y < v_bottom && extendTo(poly[0], poly[1], v_bottom, bgr.cols, q) &&
       clipToGreyPath(bgr, poly[0], q, max_spread, max_off))
     poly.insert(poly.begin(), q);
   const size_t n = poly.size();
+  if (far_max_rows > 0) v_top = std::max(v_top, poly.back().y - far_max_rows);
   if (poly.back().y > v_top && extendTo(poly[n - 1], poly[n - 2], v_top, bgr.cols, q) &&
       clipToGreyPath(bgr, poly[n - 1], q, max_spread, max_off))
     poly.push_back(q);
@@ -286,7 +287,7 @@ class MhtDetector final : public LaneDetector {
       if (p_.fit_polynomial) fitQuadratic(pieces_, poly);
       if (p_.extend_polylines)
         extendPolyline(poly, *frame_, rows_ - p_.roi_rows - 0.5, rows_ - 0.5, p_.extend_max_spread,
-                       p_.extend_max_off_rows);
+                       p_.extend_max_off_rows, p_.extend_far_max_rows);
     }
   }
 
@@ -699,6 +700,7 @@ MhtParams robustMhtParams() {
   p.remap.ridge_check = true;
   p.fit_polynomial = true;
   p.extend_polylines = true;
+  p.extend_far_max_rows = 24.0;
   p.min_slant_deg = 8.0;
   p.min_lane_rows = 20.0;
   p.min_partition_votes = 0.3;
