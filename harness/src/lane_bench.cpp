@@ -23,6 +23,7 @@ struct Method {
 };
 constexpr Method kMethods[] = {{"mht", "lanes_mht"},
                                {"mht_hmm", "lanes_mht"},  // + lanes_tracking, added below
+                               {"mht_hmm_adaptive", "lanes_mht"},
                                {"mht_adaptive", "lanes_mht_adaptive"},
                                {"mht_robust", "lanes_mht_robust"},
                                {"mht_robust_hmm", "lanes_mht_robust"},  // + its tracking

@@ -378,6 +378,9 @@ nlohmann::json metricsJson(const RunResult& res, const sim::Scenario& sc) {
       {"jitter",
        {{"hmm",
          {{"r_px", rate(res.jitter_hmm.drPx())}, {"theta_deg", rate(res.jitter_hmm.dthetaDeg())}}},
+        {"hmm_adaptive",
+         {{"r_px", rate(res.jitter_hmm_adaptive.drPx())},
+          {"theta_deg", rate(res.jitter_hmm_adaptive.dthetaDeg())}}},
         {"none",
          {{"r_px", rate(res.jitter_none.drPx())},
           {"theta_deg", rate(res.jitter_none.dthetaDeg())}}}}},
@@ -449,8 +452,11 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
   auto houghp = pipeline::makeHoughPDetector();
   auto udacity = pipeline::makeUdacityDetector();
   auto hmm_tracker = pipeline::makeHmmTracker();
+  pipeline::HmmTrackerParams adaptive_hmm;
+  adaptive_hmm.adaptive_emission = true;
+  auto hmm_adaptive_tracker = pipeline::makeHmmTracker(adaptive_hmm);
   auto no_tracker = pipeline::makeNoTracker();
-  std::map<int, pipeline::PolarLine> last_hmm, last_none;
+  std::map<int, pipeline::PolarLine> last_hmm, last_none, last_hmm_adaptive;
   const cv::Size frame_size(sc.camera.width, sc.camera.height);
   const std::vector<int> h_samples = ground_truth::tusimpleHSamples(sc.camera.height);
   auto sign_detector = pipeline::makeGaSignDetector(opt.sign_params, sc.seed);
@@ -552,8 +558,11 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
     const std::vector<pipeline::TrackedLane> tracked = hmm_tracker->update(rm.lanes);
     times["lanes_tracking"].push_back(msSince(t));
     const std::vector<pipeline::TrackedLane> untracked = no_tracker->update(rm.lanes);
+    const std::vector<pipeline::TrackedLane> tracked_adaptive =
+        hmm_adaptive_tracker->update(rm.lanes);
     addJitter(tracked, last_hmm, res.jitter_hmm);
     addJitter(untracked, last_none, res.jitter_none);
+    addJitter(tracked_adaptive, last_hmm_adaptive, res.jitter_hmm_adaptive);
 
     t = Clock::now();
     pipeline::SignResult rs = sign_detector->detect(frame);
@@ -618,6 +627,11 @@ RunResult runScenario(const sim::Scenario& sc, const RunOptions& opt) {
       score("classical", rc.lanes, rc.polylines, times["lanes_classical"].back());
       score("houghp", rh.lanes, rh.polylines, times["lanes_houghp"].back());
       score("udacity", ru.lanes, ru.polylines, times["lanes_udacity"].back());
+      std::vector<pipeline::PolarLine> adaptive_lines;
+      for (const auto& tl : tracked_adaptive) adaptive_lines.push_back(tl.line);
+      score("mht_hmm_adaptive", adaptive_lines,
+            pipeline::trackedLanePolylines(tracked_adaptive, rm, frame_size),
+            times["lanes_mht"].back());
       score("mht_hmm", hmm_lines, hmm_polylines,
             times["lanes_mht"].back() + times["lanes_tracking"].back());
       std::vector<pipeline::PolarLine> robust_lines;
@@ -801,7 +815,9 @@ void printSummary(const RunResult& r, std::ostream& os) {
     }
     os << "lane jitter per frame, HMM vs untracked: " << pct(r.jitter_hmm.drPx()) << " vs "
        << pct(r.jitter_none.drPx()) << " px, " << pct(r.jitter_hmm.dthetaDeg()) << " vs "
-       << pct(r.jitter_none.dthetaDeg()) << " deg\n";
+       << pct(r.jitter_none.dthetaDeg()) << " deg (adaptive emission "
+       << pct(r.jitter_hmm_adaptive.drPx()) << " px, " << pct(r.jitter_hmm_adaptive.dthetaDeg())
+       << " deg)\n";
   }
   os << "\n"
      << std::left << std::setw(16) << "signs" << std::right << std::setw(7) << "gt" << std::setw(7)

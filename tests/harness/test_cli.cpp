@@ -201,8 +201,9 @@ TEST(Cli, LaneBenchScoresEveryMethodOnTheSameFrames) {
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream f(out / "lane_bench.json");
   const nlohmann::json j = nlohmann::json::parse(f);
-  // mht, mht_hmm, mht_adaptive, mht_robust, mht_robust_hmm, classical, houghp, udacity
-  ASSERT_EQ(j.size(), 8u);
+  // mht, mht_hmm, mht_hmm_adaptive, mht_adaptive, mht_robust, mht_robust_hmm, classical,
+  // houghp, udacity
+  ASSERT_EQ(j.size(), 9u);
   for (const auto& row : j) {
     EXPECT_TRUE(row["lateral_error_m"]["20m"].contains("median")) << row.dump();
     EXPECT_EQ(row["scenario"], "straight_day");

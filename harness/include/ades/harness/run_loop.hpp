@@ -70,6 +70,7 @@ struct RunResult {
   std::map<std::string, LaneMethodTotals> lane_methods;
   LaneJitterTotals jitter_hmm;                    ///< the HMM tracker's lines
   LaneJitterTotals jitter_none;                   ///< the MHT's lines with ids by association only
+  LaneJitterTotals jitter_hmm_adaptive;           ///< the HMM with the emission updated on the fly
   long gt_boundaries = 0;                         ///< ground-truth boundaries over all frames
   long signs_placed = 0;                          ///< signs in the world
   long sign_views = 0;                            ///< (sign, frame) pairs in view
