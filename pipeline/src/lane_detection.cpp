@@ -274,13 +274,7 @@ class MhtDetector final : public LaneDetector {
     res.polylines.assign(res.lanes.size(), {});
     spans_.assign(res.lanes.size(), 0.0);
     for (size_t lane = 0; lane < res.lanes.size(); ++lane) {
-      pieces_.clear();
-      Piece piece;
-      for (size_t i = 0; i < res.candidates.size(); ++i) {
-        if (lane_of_[i] == static_cast<int>(lane) &&
-            clipToCell(res.candidates[i], global, cells_[i], piece))
-          pieces_.push_back(piece);
-      }
+      collectPieces(res, global, [&](int l) { return l == static_cast<int>(lane); });
       std::vector<cv::Point2d>& poly = res.polylines[lane];
       poly = joinPieces(pieces_);
       spans_[lane] = poly.size() >= 2 ? poly.front().y - poly.back().y : 0.0;
@@ -291,16 +285,22 @@ class MhtDetector final : public LaneDetector {
     }
   }
 
-  /// The joined pieces of the candidates whose lane_of_ is in `lanes` (no fit, no extension).
-  std::vector<cv::Point2d> rawPolyline(const LaneResult& res, const PolarFrame& global,
-                                       const std::vector<int>& lane_root, int root) {
+  /// pieces_ := the candidates whose lane (lane_of_, -1 for none) satisfies in_lane, each
+  /// clipped to the cell it came from.
+  template <class InLane>
+  void collectPieces(const LaneResult& res, const PolarFrame& global, InLane in_lane) {
     pieces_.clear();
     Piece piece;
     for (size_t i = 0; i < res.candidates.size(); ++i) {
-      if (lane_of_[i] >= 0 && lane_root[lane_of_[i]] == root &&
-          clipToCell(res.candidates[i], global, cells_[i], piece))
+      if (in_lane(lane_of_[i]) && clipToCell(res.candidates[i], global, cells_[i], piece))
         pieces_.push_back(piece);
     }
+  }
+
+  /// The joined pieces (no fit, no extension) of the lanes whose root is `root`.
+  std::vector<cv::Point2d> rawPolyline(const LaneResult& res, const PolarFrame& global,
+                                       const std::vector<int>& lane_root, int root) {
+    collectPieces(res, global, [&](int l) { return l >= 0 && lane_root[l] == root; });
     return joinPieces(pieces_);
   }
 
