@@ -8,6 +8,8 @@ add_library(ades_harness
   src/sign_model_io.cpp
   src/confusion_image.cpp
   src/lane_bench.cpp
+  src/methods.cpp
+  src/progress.cpp
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
