@@ -65,9 +65,9 @@ const std::vector<LaneMethod>& laneMethods() {
       {"mht_robust", "mht_robust", nullptr, R::kAll, "", false,
        "study: robustMhtParams() untracked (adaptive remap, ridge check, curves)"},
       {"houghp", "houghp", nullptr, R::kAll, "", false,
-       "peer: OpenCV HoughLinesP on Canny edges, left/right segments averaged"},
+       "peer: the common OpenCV recipe, Canny then HoughLinesP, segments grouped"},
       {"udacity", "udacity", nullptr, R::kAll, "", false,
-       "peer: the Udacity course pipeline (colour mask, Canny, HoughLinesP, fit)"},
+       "peer: the Udacity course pipeline, HLS colour mask, Canny, HoughLinesP, one line a side"},
   };
   return kList;
 }
