@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -924,6 +926,124 @@ TEST(Scenery, DisabledGivesNothingButTunnels) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Fingerprint: generateScenery's exact output, pinned
+
+/// A compact fingerprint of a scenery: object counts per kind, strip counts per kind, strip
+/// points, tunnels, and an order-sensitive FNV-1a hash over every number of every object, strip
+/// and tunnel in output order (lengths and angles rounded to 1e-6, colours to 1e-6), so a change
+/// of order, of a random draw or of one position shows.
+std::string fingerprint(const Scenery& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](long long v) {
+    for (int k = 0; k < 8; ++k) {
+      h ^= static_cast<std::uint64_t>(v >> (8 * k)) & 0xFFu;
+      h *= 1099511628211ull;
+    }
+  };
+  const auto num = [&](double v) { mix(std::llround(v * 1e6)); };
+  const auto vec = [&](const Vec3& v) {
+    for (int k = 0; k < 3; ++k) num(v[k]);
+  };
+  std::map<SceneryObject::Kind, int> objects;
+  for (const SceneryObject& o : s.objects) {
+    ++objects[o.kind];
+    mix(static_cast<int>(o.kind));
+    vec(o.base_m);
+    num(o.yaw_rad);
+    num(o.length_m);
+    num(o.width_m);
+    num(o.height_m);
+    for (const float c : o.colour) num(c);
+  }
+  int curbs = 0, sidewalks = 0, points = 0;
+  for (const RoadsideStrip& r : s.strips) {
+    ++(r.kind == RoadsideStrip::Kind::kCurb ? curbs : sidewalks);
+    mix(static_cast<int>(r.kind));
+    num(r.height_m);
+    mix(static_cast<long long>(r.left_m.size()));
+    for (std::size_t i = 0; i < r.left_m.size(); ++i) {
+      vec(r.left_m[i]);
+      vec(r.right_m.at(i));
+    }
+    points += static_cast<int>(r.left_m.size());
+  }
+  for (const TunnelGeometry& t : s.tunnels) {
+    mix(static_cast<long long>(t.centre_m.size()));
+    for (const Vec3& p : t.centre_m) vec(p);
+    num(t.half_width_m);
+    num(t.height_m);
+    num(t.lamp_spacing_m);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  const auto n = [&](SceneryObject::Kind k) { return std::to_string(objects[k]); };
+  return "buildings=" + n(SceneryObject::Kind::kBuilding) +
+         " trees=" + n(SceneryObject::Kind::kTree) + " poles=" + n(SceneryObject::Kind::kPole) +
+         " lamps=" + n(SceneryObject::Kind::kStreetLamp) + " curbs=" + std::to_string(curbs) +
+         " sidewalks=" + std::to_string(sidewalks) + " strip_points=" + std::to_string(points) +
+         " tunnels=" + std::to_string(s.tunnels.size()) + " hash=" + hex;
+}
+
+// The golden fingerprints below were printed by this test (the EXPECT_EQ failure message) from
+// the single-function generateScenery of commit a695163, before it was split into one function
+// per kind of scenery; the split must keep every object, strip, order and random draw. Update
+// them only for a deliberate change of the scenery.
+
+TEST(SceneryFingerprint, StraightRoadWithSignsAndATunnel) {
+  const RoadNetwork net = straightRoad(2000.0);
+  Scenario sc = sceneryScenario(0.8, 0.7);
+  sc.signs = {placement("speed_limit_50", "E0", 300.0),
+              placement("speed_limit_50", "E0", 320.0, true)};
+  TunnelSpec t;
+  t.edge_id = "E0";
+  t.start_m = 900;
+  t.end_m = 1200;
+  sc.tunnels = {t};
+  const Scenery s = generateScenery(net, sc, placeSigns(net, sc));
+  EXPECT_EQ(fingerprint(s),
+            "buildings=141 trees=205 poles=38 lamps=48 curbs=2 sidewalks=4 strip_points=1482 "
+            "tunnels=1 hash=183f002de85937a0");
+}
+
+TEST(SceneryFingerprint, CrossroadsAtFullDensity) {
+  const RoadNetwork net = crossroads();
+  Scenario sc = sceneryScenario(1.0, 1.0, {"WC", "CE"});
+  sc.seed = 99;
+  sc.scatter.spacing_m = 25.0;
+  const Scenery s = generateScenery(net, sc, placeSigns(net, sc));
+  EXPECT_EQ(fingerprint(s),
+            "buildings=158 trees=287 poles=38 lamps=44 curbs=8 sidewalks=8 strip_points=1240 "
+            "tunnels=0 hash=7446207a9f1273f7");
+}
+
+TEST(SceneryFingerprint, OneWayRoadWithAPaletteAndNoSidewalksOrLamps) {
+  const RoadNetwork net =
+      NetBuilder().edge("E0", "a", "b", {{0, 0, 0}, {800, 0, 0}}, 2, 3.0).build();
+  Scenario sc = sceneryScenario(0.6, 0.9);
+  sc.seed = 7;
+  sc.scenery.sidewalks = false;
+  sc.scenery.street_lamps = false;
+  sc.scenery.building_colours = {{0.6f, 0.5f, 0.4f}, {0.3f, 0.3f, 0.35f}, {0.8f, 0.7f, 0.6f}};
+  sc.scenery.building_min_height_m = 10.0;
+  sc.scenery.building_max_height_m = 14.0;
+  const Scenery s = generateScenery(net, sc, placeSigns(net, sc));
+  EXPECT_EQ(fingerprint(s),
+            "buildings=56 trees=134 poles=16 lamps=0 curbs=0 sidewalks=0 strip_points=0 tunnels=0 "
+            "hash=daad6080220a697c");
+}
+
+TEST(SceneryFingerprint, LampsAtAShortSpacingOnATwoWayRoad) {
+  const RoadNetwork net = straightRoad(600.0, 2);
+  Scenario sc = sceneryScenario(0.3, 0.3);
+  sc.seed = 4242;
+  sc.scenery.lamp_spacing_m = 12.0;
+  const Scenery s = generateScenery(net, sc, placeSigns(net, sc));
+  EXPECT_EQ(fingerprint(s),
+            "buildings=26 trees=31 poles=15 lamps=50 curbs=2 sidewalks=2 strip_points=484 "
+            "tunnels=0 hash=55f270897ceaa352");
+}
+
+// ---------------------------------------------------------------------------------------------
 // Tunnels
 
 TEST(Tunnel, FollowsTheRoadCentreAndKeepsScenerySpaceFree) {
@@ -1103,6 +1223,7 @@ TEST_P(LibraryScenario, NetworkBuildsRouteDrivesAndWorldKeepsClear) {
   std::cout << GetParam() << ": " << net.edges.size() << " edges, " << signs.size() << " signs, "
             << scenery.objects.size() << " objects, " << scenery.strips.size() << " strips, " << ms
             << " ms\n";
+  std::cout << GetParam() << " scenery: " << fingerprint(scenery) << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, LibraryScenario, testing::ValuesIn(libraryScenarios()),
