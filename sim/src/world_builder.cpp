@@ -742,6 +742,219 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
   return out;
 }
 
+namespace {
+
+/// Curbs and sidewalks of one kind along one roadside: quads between its stations, kept in runs
+/// of quads that stay off every lane, junction and (sidewalks only) tunnel.
+void addStripsAlong(const Roadside& side, const std::vector<Station>& st, RoadsideStrip::Kind kind,
+                    const Clearance& clear, std::vector<RoadsideStrip>& out) {
+  const bool curb = kind == RoadsideStrip::Kind::kCurb;
+  const double inner = curb ? 0.0 : kCurbWidth_m;
+  const double outer = curb ? kCurbWidth_m : kVerge_m;
+  std::vector<Vec3> a, b;  // inner and outer borders
+  for (const Station& s : st) {
+    const Vec2 o = outwardAt(side, s.tangent);
+    Vec3 pa = s.point, pb = s.point;
+    pa.head<2>() += o * inner;
+    pb.head<2>() += o * outer;
+    a.push_back(pa);
+    b.push_back(pb);
+  }
+  RoadsideStrip strip;
+  strip.kind = kind;
+  const auto flush = [&]() {
+    if (strip.left_m.size() >= 2) out.push_back(strip);
+    strip.left_m.clear();
+    strip.right_m.clear();
+  };
+  for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+    const Footprint quad = Footprint::polygon(
+        {a[i].head<2>(), a[i + 1].head<2>(), b[i + 1].head<2>(), b[i].head<2>()});
+    // A curb touches its own lane's border and a strip may touch a junction's outline at the
+    // edge's end: lanes are checked with the quad as it is, junctions and tunnels with the quad
+    // shrunk a little.
+    const Footprint inner_quad = quad.shrunk(0.98);
+    const bool ok = clear.clearOfLanes(quad, -1e-6) && clear.clearOfJunctions(inner_quad, 0.0) &&
+                    (curb || clear.clearOfTunnels(inner_quad, 0.0));
+    if (!ok) {
+      flush();
+      continue;
+    }
+    // Seen along the edge's driving direction: a right-hand roadside has its outer border on
+    // the right.
+    const Vec3& left0 = side.outward < 0 ? a[i] : b[i];
+    const Vec3& right0 = side.outward < 0 ? b[i] : a[i];
+    const Vec3& left1 = side.outward < 0 ? a[i + 1] : b[i + 1];
+    const Vec3& right1 = side.outward < 0 ? b[i + 1] : a[i + 1];
+    if (strip.left_m.empty()) {
+      strip.left_m.push_back(left0);
+      strip.right_m.push_back(right0);
+    }
+    strip.left_m.push_back(left1);
+    strip.right_m.push_back(right1);
+  }
+  flush();
+}
+
+/// Curbs and sidewalks along every roadside: per roadside, its curbs, then its sidewalks.
+void addRoadsideStrips(const std::vector<Roadside>& sides, const Clearance& clear,
+                       std::vector<RoadsideStrip>& out) {
+  for (const Roadside& side : sides) {
+    const std::vector<Station> st = Path(side.border).resample(kStationStep_m);
+    for (const auto kind : {RoadsideStrip::Kind::kCurb, RoadsideStrip::Kind::kSidewalk}) {
+      addStripsAlong(side, st, kind, clear, out);
+    }
+  }
+}
+
+/// Places obj when its footprint keeps clear of lanes (lane_clear_m beyond their half width),
+/// junctions (junction_clear_m), sign front zones, tunnels and every object placed before it;
+/// returns whether it was placed.
+bool tryPlace(const SceneryObject& obj, double lane_clear_m, double junction_clear_m,
+              Clearance& clear, std::vector<SceneryObject>& out) {
+  // A lamp's length is its arm's reach overhead: on the ground it is just its post.
+  const bool lamp = obj.kind == SceneryObject::Kind::kStreetLamp;
+  const double half_l = (lamp ? obj.width_m : obj.length_m) / 2, half_w = obj.width_m / 2;
+  const Footprint f = Footprint::orientedBox(obj.base_m.head<2>(), obj.yaw_rad, half_l, half_w);
+  if (!clear.clearOfLanes(f, lane_clear_m) || !clear.clearOfJunctions(f, junction_clear_m) ||
+      !clear.clearOfSignZones(f) || !clear.clearOfTunnels(f, kTunnelObjectClear_m) ||
+      !clear.clearOfObjects(f)) {
+    return false;
+  }
+  clear.addObject(f);
+  out.push_back(obj);
+  return true;
+}
+
+/// Street lamps: every lamp_spacing_m along each road, alternating sides on a two-way road, at
+/// the kerb side of the sidewalk; yaw points the arm (length_m) over the road. A lamp that
+/// would stand in a sign's front zone or on a junction moves up to 8 m along the road.
+void addStreetLamps(const RoadNetwork& net, const SceneryParams& p, Clearance& clear,
+                    std::vector<SceneryObject>& out) {
+  for (const EdgeGeometry& e : net.edges) {
+    if (e.lanes.empty()) continue;
+    const EdgeGeometry* opp = e.opposite_edge.empty() ? nullptr : net.findEdge(e.opposite_edge);
+    const bool two_way = opp != nullptr && !opp->lanes.empty();
+    if (two_way && opp->id < e.id) continue;  // the pair's lamps come from the first id
+    const Path path = edgePath(net, e);
+    for (int k = 0; (k + 0.5) * p.lamp_spacing_m < path.length(); ++k) {
+      const bool far_side = two_way && k % 2 == 1;
+      for (const double shift : {0.0, 4.0, -4.0, 8.0, -8.0}) {
+        const double s = (k + 0.5) * p.lamp_spacing_m + shift;
+        if (s < 0.0 || s > path.length()) continue;
+        const CrossSection cs = crossSection(net, e, path, s);
+        const double off = kCurbWidth_m + 0.5;
+        SceneryObject lamp;
+        lamp.kind = SceneryObject::Kind::kStreetLamp;
+        lamp.base_m = far_side ? cs.at(cs.left_m + off) : cs.at(cs.right_m - off);
+        const Vec2 to_road = far_side ? Vec2(-cs.left) : cs.left;
+        lamp.yaw_rad = std::atan2(to_road.y(), to_road.x());
+        lamp.length_m = kLampArm_m;
+        lamp.width_m = 0.2;
+        lamp.height_m = 8.0;
+        lamp.colour = kLampColour;
+        if (tryPlace(lamp, kPostLaneClear_m, kPostJunctionClear_m, clear, out)) break;
+      }
+    }
+  }
+}
+
+/// Utility poles at the back of the sidewalk, one every 50-100 m of each roadside (stream
+/// kStreamPoles).
+void addPoles(const std::vector<Roadside>& sides, std::uint32_t seed, Clearance& clear,
+              std::vector<SceneryObject>& out) {
+  Random rng(seed, kStreamPoles);
+  for (const Roadside& side : sides) {
+    const Path path(side.border);
+    for (double s = rng.uniform(10.0, 60.0); s < path.length(); s += rng.uniform(50.0, 100.0)) {
+      const double height = rng.uniform(7.0, 9.0);
+      const Station st = path.at(s);
+      SceneryObject pole;
+      pole.kind = SceneryObject::Kind::kPole;
+      pole.base_m = st.point;
+      pole.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m - 0.3);
+      pole.base_m.z() = groundZ(st);
+      pole.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
+      pole.length_m = 0.25;
+      pole.width_m = 0.25;
+      pole.height_m = height;
+      pole.colour = kPoleColour;
+      tryPlace(pole, kPostLaneClear_m, kPostJunctionClear_m, clear, out);
+    }
+  }
+}
+
+/// Buildings: frontage lots of 8-25 m along each roadside; a lot is built on with probability
+/// building_density (stream kStreamBuildings; every lot makes the same draws, built or not).
+void addBuildings(const std::vector<Roadside>& sides, const SceneryParams& p, std::uint32_t seed,
+                  Clearance& clear, std::vector<SceneryObject>& out) {
+  Random rng(seed, kStreamBuildings);
+  const std::vector<Rgb>& palette =
+      p.building_colours.empty() ? defaultBuildingPalette() : p.building_colours;
+  for (const Roadside& side : sides) {
+    const Path path(side.border);
+    double s = rng.uniform(0.0, 10.0);
+    while (s < path.length()) {
+      const double len = rng.uniform(8.0, 25.0);
+      const bool built = rng.chance(p.building_density);
+      const double depth = rng.uniform(6.0, 15.0);
+      const double height = rng.uniform(p.building_min_height_m, p.building_max_height_m);
+      const double setback = rng.uniform(p.building_min_setback_m, p.building_max_setback_m);
+      const Rgb colour = scaled(palette[rng.index(palette.size())], rng.uniform(0.9, 1.1));
+      const double gap = rng.uniform(0.5, 3.0);
+      if (built && s + len <= path.length()) {
+        const Station st = path.at(s + len / 2);
+        SceneryObject b;
+        b.kind = SceneryObject::Kind::kBuilding;
+        b.base_m = st.point;
+        b.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m + setback + depth / 2);
+        b.base_m.z() = groundZ(st);
+        b.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
+        b.length_m = len;
+        b.width_m = depth;
+        b.height_m = height;
+        b.colour = colour;
+        tryPlace(b, kBuildingLaneClear_m, kBuildingJunctionClear_m, clear, out);
+        s += len + gap;
+      } else {
+        s += len;
+      }
+    }
+  }
+}
+
+/// Trees between the sidewalk and the buildings, every 7-13 m of each roadside with
+/// probability tree_density (stream kStreamTrees; every spot makes the same draws).
+void addTrees(const std::vector<Roadside>& sides, const SceneryParams& p, std::uint32_t seed,
+              Clearance& clear, std::vector<SceneryObject>& out) {
+  Random rng(seed, kStreamTrees);
+  for (const Roadside& side : sides) {
+    const Path path(side.border);
+    for (double s = rng.uniform(0.0, 8.0); s < path.length(); s += rng.uniform(7.0, 13.0)) {
+      const bool grow = rng.chance(p.tree_density);
+      const double crown = rng.uniform(2.0, 4.0);
+      const double height = rng.uniform(3.0, 8.0);
+      const double back = rng.uniform(0.3, 1.5);
+      const Rgb colour = kTreeColours[rng.index(kTreeColours.size())];
+      if (!grow) continue;
+      const Station st = path.at(s);
+      SceneryObject t;
+      t.kind = SceneryObject::Kind::kTree;
+      t.base_m = st.point;
+      t.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m + back + crown / 2);
+      t.base_m.z() = groundZ(st);
+      t.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
+      t.length_m = crown;
+      t.width_m = crown;
+      t.height_m = height;
+      t.colour = colour;
+      tryPlace(t, kTreeLaneClear_m, kTreeJunctionClear_m, clear, out);
+    }
+  }
+}
+
+}  // namespace
+
 Scenery generateScenery(const RoadNetwork& net, const Scenario& sc,
                         const std::vector<SignInstance>& signs) {
   Scenery out;
@@ -751,200 +964,15 @@ Scenery generateScenery(const RoadNetwork& net, const Scenario& sc,
   const SceneryParams& p = sc.scenery;
   if (!p.enabled) return out;
 
+  // Each kind keeps clear of the objects placed before it: the order below is part of the
+  // output, as are the separate random streams of poles, buildings and trees.
   Clearance clear(net, signs, out.tunnels);
   const std::vector<Roadside> sides = roadsides(net);
-
-  // Curbs and sidewalks: quads between stations, kept in runs of quads that stay off every lane,
-  // junction and (sidewalks only) tunnel.
-  if (p.sidewalks) {
-    for (const Roadside& side : sides) {
-      const std::vector<Station> st = Path(side.border).resample(kStationStep_m);
-      for (const auto kind : {RoadsideStrip::Kind::kCurb, RoadsideStrip::Kind::kSidewalk}) {
-        const bool curb = kind == RoadsideStrip::Kind::kCurb;
-        const double inner = curb ? 0.0 : kCurbWidth_m;
-        const double outer = curb ? kCurbWidth_m : kVerge_m;
-        std::vector<Vec3> a, b;  // inner and outer borders
-        for (const Station& s : st) {
-          const Vec2 o = outwardAt(side, s.tangent);
-          Vec3 pa = s.point, pb = s.point;
-          pa.head<2>() += o * inner;
-          pb.head<2>() += o * outer;
-          a.push_back(pa);
-          b.push_back(pb);
-        }
-        RoadsideStrip strip;
-        strip.kind = kind;
-        const auto flush = [&]() {
-          if (strip.left_m.size() >= 2) out.strips.push_back(strip);
-          strip.left_m.clear();
-          strip.right_m.clear();
-        };
-        for (std::size_t i = 0; i + 1 < st.size(); ++i) {
-          const Footprint quad = Footprint::polygon(
-              {a[i].head<2>(), a[i + 1].head<2>(), b[i + 1].head<2>(), b[i].head<2>()});
-          // A curb touches its own lane's border and a strip may touch a junction's outline at
-          // the edge's end: lanes are checked with the quad as it is, junctions and tunnels with
-          // the quad shrunk a little.
-          const Footprint inner_quad = quad.shrunk(0.98);
-          const bool ok = clear.clearOfLanes(quad, -1e-6) &&
-                          clear.clearOfJunctions(inner_quad, 0.0) &&
-                          (curb || clear.clearOfTunnels(inner_quad, 0.0));
-          if (!ok) {
-            flush();
-            continue;
-          }
-          // Seen along the edge's driving direction: a right-hand roadside has its outer border
-          // on the right.
-          const Vec3& left0 = side.outward < 0 ? a[i] : b[i];
-          const Vec3& right0 = side.outward < 0 ? b[i] : a[i];
-          const Vec3& left1 = side.outward < 0 ? a[i + 1] : b[i + 1];
-          const Vec3& right1 = side.outward < 0 ? b[i + 1] : a[i + 1];
-          if (strip.left_m.empty()) {
-            strip.left_m.push_back(left0);
-            strip.right_m.push_back(right0);
-          }
-          strip.left_m.push_back(left1);
-          strip.right_m.push_back(right1);
-        }
-        flush();
-      }
-    }
-  }
-
-  const auto tryPlace = [&](SceneryObject obj, double lane_clear, double junction_clear) {
-    // A lamp's length is its arm's reach overhead: on the ground it is just its post.
-    const bool lamp = obj.kind == SceneryObject::Kind::kStreetLamp;
-    const double half_l = (lamp ? obj.width_m : obj.length_m) / 2, half_w = obj.width_m / 2;
-    const Footprint f = Footprint::orientedBox(obj.base_m.head<2>(), obj.yaw_rad, half_l, half_w);
-    if (!clear.clearOfLanes(f, lane_clear) || !clear.clearOfJunctions(f, junction_clear) ||
-        !clear.clearOfSignZones(f) || !clear.clearOfTunnels(f, kTunnelObjectClear_m) ||
-        !clear.clearOfObjects(f)) {
-      return false;
-    }
-    clear.addObject(f);
-    out.objects.push_back(obj);
-    return true;
-  };
-
-  // Street lamps: every lamp_spacing_m along each road, alternating sides on a two-way road,
-  // at the kerb side of the sidewalk; yaw points the arm (length_m) over the road. A lamp that
-  // would stand in a sign's front zone or on a junction moves up to 8 m along the road.
-  if (p.street_lamps) {
-    for (const EdgeGeometry& e : net.edges) {
-      if (e.lanes.empty()) continue;
-      const EdgeGeometry* opp = e.opposite_edge.empty() ? nullptr : net.findEdge(e.opposite_edge);
-      const bool two_way = opp != nullptr && !opp->lanes.empty();
-      if (two_way && opp->id < e.id) continue;  // the pair's lamps come from the first id
-      const Path path = edgePath(net, e);
-      for (int k = 0; (k + 0.5) * p.lamp_spacing_m < path.length(); ++k) {
-        const bool far_side = two_way && k % 2 == 1;
-        for (const double shift : {0.0, 4.0, -4.0, 8.0, -8.0}) {
-          const double s = (k + 0.5) * p.lamp_spacing_m + shift;
-          if (s < 0.0 || s > path.length()) continue;
-          const CrossSection cs = crossSection(net, e, path, s);
-          const double off = kCurbWidth_m + 0.5;
-          SceneryObject lamp;
-          lamp.kind = SceneryObject::Kind::kStreetLamp;
-          lamp.base_m = far_side ? cs.at(cs.left_m + off) : cs.at(cs.right_m - off);
-          const Vec2 to_road = far_side ? Vec2(-cs.left) : cs.left;
-          lamp.yaw_rad = std::atan2(to_road.y(), to_road.x());
-          lamp.length_m = kLampArm_m;
-          lamp.width_m = 0.2;
-          lamp.height_m = 8.0;
-          lamp.colour = kLampColour;
-          if (tryPlace(lamp, kPostLaneClear_m, kPostJunctionClear_m)) break;
-        }
-      }
-    }
-  }
-
-  // Utility poles at the back of the sidewalk, one every 50-100 m of each roadside.
-  {
-    Random rng(sc.seed, kStreamPoles);
-    for (const Roadside& side : sides) {
-      const Path path(side.border);
-      for (double s = rng.uniform(10.0, 60.0); s < path.length(); s += rng.uniform(50.0, 100.0)) {
-        const double height = rng.uniform(7.0, 9.0);
-        const Station st = path.at(s);
-        SceneryObject pole;
-        pole.kind = SceneryObject::Kind::kPole;
-        pole.base_m = st.point;
-        pole.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m - 0.3);
-        pole.base_m.z() = groundZ(st);
-        pole.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
-        pole.length_m = 0.25;
-        pole.width_m = 0.25;
-        pole.height_m = height;
-        pole.colour = kPoleColour;
-        tryPlace(pole, kPostLaneClear_m, kPostJunctionClear_m);
-      }
-    }
-  }
-
-  // Buildings: frontage lots of 8-25 m; a lot is built on with probability building_density.
-  {
-    Random rng(sc.seed, kStreamBuildings);
-    const std::vector<Rgb>& palette =
-        p.building_colours.empty() ? defaultBuildingPalette() : p.building_colours;
-    for (const Roadside& side : sides) {
-      const Path path(side.border);
-      double s = rng.uniform(0.0, 10.0);
-      while (s < path.length()) {
-        const double len = rng.uniform(8.0, 25.0);
-        const bool built = rng.chance(p.building_density);
-        const double depth = rng.uniform(6.0, 15.0);
-        const double height = rng.uniform(p.building_min_height_m, p.building_max_height_m);
-        const double setback = rng.uniform(p.building_min_setback_m, p.building_max_setback_m);
-        const Rgb colour = scaled(palette[rng.index(palette.size())], rng.uniform(0.9, 1.1));
-        const double gap = rng.uniform(0.5, 3.0);
-        if (built && s + len <= path.length()) {
-          const Station st = path.at(s + len / 2);
-          SceneryObject b;
-          b.kind = SceneryObject::Kind::kBuilding;
-          b.base_m = st.point;
-          b.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m + setback + depth / 2);
-          b.base_m.z() = groundZ(st);
-          b.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
-          b.length_m = len;
-          b.width_m = depth;
-          b.height_m = height;
-          b.colour = colour;
-          tryPlace(b, kBuildingLaneClear_m, kBuildingJunctionClear_m);
-          s += len + gap;
-        } else {
-          s += len;
-        }
-      }
-    }
-  }
-
-  // Trees between the sidewalk and the buildings, every 7-13 m with probability tree_density.
-  {
-    Random rng(sc.seed, kStreamTrees);
-    for (const Roadside& side : sides) {
-      const Path path(side.border);
-      for (double s = rng.uniform(0.0, 8.0); s < path.length(); s += rng.uniform(7.0, 13.0)) {
-        const bool grow = rng.chance(p.tree_density);
-        const double crown = rng.uniform(2.0, 4.0);
-        const double height = rng.uniform(3.0, 8.0);
-        const double back = rng.uniform(0.3, 1.5);
-        const Rgb colour = kTreeColours[rng.index(kTreeColours.size())];
-        if (!grow) continue;
-        const Station st = path.at(s);
-        SceneryObject t;
-        t.kind = SceneryObject::Kind::kTree;
-        t.base_m = st.point;
-        t.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m + back + crown / 2);
-        t.base_m.z() = groundZ(st);
-        t.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
-        t.length_m = crown;
-        t.width_m = crown;
-        t.height_m = height;
-        t.colour = colour;
-        tryPlace(t, kTreeLaneClear_m, kTreeJunctionClear_m);
-      }
-    }
-  }
+  if (p.sidewalks) addRoadsideStrips(sides, clear, out.strips);
+  if (p.street_lamps) addStreetLamps(net, p, clear, out.objects);
+  addPoles(sides, sc.seed, clear, out.objects);
+  addBuildings(sides, p, sc.seed, clear, out.objects);
+  addTrees(sides, p, sc.seed, clear, out.objects);
   return out;
 }
 
