@@ -227,8 +227,9 @@ bool isOptionChar(char c) {
 }
 
 const std::vector<std::string> kTopKeys = {
-    "name",  "seed",    "duration_s", "network", "ego",     "camera", "lighting", "markings",
-    "signs", "scatter", "traffic",    "scenery", "tunnels", "sensor", "sumo",     "expect"};
+    "name",     "seed",     "duration_s", "network", "ego",     "camera",
+    "lighting", "markings", "signs",      "scatter", "traffic", "scenery",
+    "tunnels",  "sensor",   "sumo",       "expect",  "methods"};
 const std::vector<std::string> kExpectKeys = {"min", "max"};
 const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate", "osm"};
 const std::vector<std::string> kNetgenerateKeys = {"type", "options"};
@@ -781,6 +782,36 @@ std::vector<Expectation> readExpectations(const Reader& rd, const Entry& e) {
   return out;
 }
 
+bool isMethodName(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  }
+  return true;
+}
+
+/// `methods`: a non-empty list of distinct names of [a-z0-9_]+, each with its position. Whether
+/// a name is a known method is for the harness to check (sim does not know its registry).
+std::vector<MethodName> readMethods(const Reader& rd, const Entry& e) {
+  const Reporter& rep = rd.reporter();
+  const std::string list = "a non-empty list of method names ([a-z0-9_]+)";
+  const std::vector<Entry> items = listItems(rd, e, list);
+  if (items.empty()) rep.failValue(e, "expected " + list);
+  std::vector<MethodName> out;
+  for (const Entry& item : items) {
+    if (!item.value.IsScalar() || !isMethodName(item.value.Scalar())) {
+      rep.failValue(item, "expected a method name ([a-z0-9_]+)");
+    }
+    const std::string name = item.value.Scalar();
+    for (const MethodName& prev : out) {
+      if (prev.name == name) rep.failAt(item.value, item.path, "duplicate method '" + name + "'");
+    }
+    const YAML::Mark mark = item.value.Mark();
+    out.push_back({name, mark.line + 1, mark.column + 1});
+  }
+  return out;
+}
+
 Scenario readScenario(const Reporter& rep, const YAML::Node& root, const fs::path& abs_file) {
   if (!root.IsMap()) rep.failAt(root, "(root)", "expected a map with keys: " + join(kTopKeys));
   const Reader rd(rep, abs_file.parent_path());
@@ -815,6 +846,11 @@ Scenario readScenario(const Reporter& rep, const YAML::Node& root, const fs::pat
     if (auto v = sm.get("step_length_s")) sc.sumo_step_s = rd.number(*v, Range{0.001, 1.0});
   }
   if (auto x = m.get("expect")) sc.expectations = readExpectations(rd, *x);
+  if (auto v = m.get("methods")) {
+    sc.methods = readMethods(rd, *v);
+    sc.methods_line = v->key.Mark().line + 1;
+    sc.methods_column = v->key.Mark().column + 1;
+  }
   return sc;
 }
 

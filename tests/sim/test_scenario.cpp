@@ -427,6 +427,49 @@ TEST(LoadScenario, OptionalKeysTakeTheirDefaults) {
   EXPECT_DOUBLE_EQ(sc.sensor.gain, 1.0);
   EXPECT_FALSE(sc.sensor.auto_exposure);
   EXPECT_EQ(sc.sensor.jpeg_quality, 0);
+  // No `methods`: the harness runs its default set.
+  EXPECT_TRUE(sc.methods.empty());
+  EXPECT_EQ(sc.methods_line, 0);
+  EXPECT_EQ(sc.methods_column, 0);
+}
+
+TEST(LoadScenario, MethodsKeepFileOrderAndPositions) {
+  // Flow form, last line of full_net.yaml: `methods: [mht_robust_hmm, mht, peer]`.
+  const Scenario sc = loadScenario(good("full_net"));
+  EXPECT_EQ(sc.methods_line, 82);
+  EXPECT_EQ(sc.methods_column, 1);
+  ASSERT_EQ(sc.methods.size(), 3u);
+  EXPECT_EQ(sc.methods[0].name, "mht_robust_hmm");
+  EXPECT_EQ(sc.methods[1].name, "mht");
+  EXPECT_EQ(sc.methods[2].name, "peer");
+  EXPECT_EQ(sc.methods[0].line, 82);
+  EXPECT_EQ(sc.methods[0].column, 11);
+  EXPECT_EQ(sc.methods[1].line, 82);
+  EXPECT_EQ(sc.methods[1].column, 27);
+  EXPECT_EQ(sc.methods[2].line, 82);
+  EXPECT_EQ(sc.methods[2].column, 32);
+
+  // Block form; quoted names and names sim does not know are kept (the harness checks them
+  // against its registry), as are the words `all` and `default`.
+  const std::string path = writeTemp(
+      "methods_block.yaml", "name: m\nseed: 1\nduration_s: 5\nnetwork: {net: " + kData +
+                                "/networks/tiny.net.xml}\nego: {route: [E0]}\n"
+                                "methods:\n  - classical\n  - \"ga\"\n  - all\n  - default\n"
+                                "  - no_such_method_2\n");
+  const Scenario b = loadScenario(path);
+  EXPECT_EQ(b.methods_line, 6);
+  EXPECT_EQ(b.methods_column, 1);
+  std::vector<std::string> names;
+  for (const MethodName& m : b.methods) {
+    names.push_back(m.name);
+    EXPECT_EQ(m.column, 5) << m.name;
+  }
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"classical", "ga", "all", "default", "no_such_method_2"}));
+  ASSERT_EQ(b.methods.size(), 5u);
+  for (std::size_t i = 0; i < b.methods.size(); ++i) {
+    EXPECT_EQ(b.methods[i].line, 7 + static_cast<int>(i)) << b.methods[i].name;
+  }
 }
 
 TEST(LoadScenario, EgoManeuversEveryActionWithAndWithoutOptions) {
@@ -623,7 +666,7 @@ TEST(ScenarioErrorTest, FullMessageOfAnUnknownKey) {
             path +
                 ":4:1: colour: unknown key 'colour'; expected one of: name, seed, duration_s, "
                 "network, ego, camera, lighting, markings, signs, scatter, traffic, scenery, "
-                "tunnels, sensor, sumo, expect");
+                "tunnels, sensor, sumo, expect, methods");
   EXPECT_EQ(e.file(), path);
 }
 
@@ -803,6 +846,15 @@ const std::vector<BadCase> kBadCases = {
     {"maneuver_drift_range", 10, 26, "ego.maneuvers[0].drift_m", "expected a number in [-1, 1]"},
     {"maneuver_zero_duration", 12, 19, "ego.maneuvers[0].duration_s",
      "expected a number in (0, 30]"},
+    // `methods`: a non-empty list of distinct names of [a-z0-9_]+ (known or not is the
+    // harness' check).
+    {"methods_not_a_list", 9, 10, "methods",
+     "expected a non-empty list of method names ([a-z0-9_]+)"},
+    {"methods_empty", 9, 10, "methods", "expected a non-empty list of method names ([a-z0-9_]+)"},
+    {"methods_no_value", 9, 1, "methods", "expected a non-empty list of method names ([a-z0-9_]+)"},
+    {"methods_item_not_a_string", 9, 16, "methods[1]", "expected a method name ([a-z0-9_]+)"},
+    {"methods_bad_name", 9, 16, "methods[1]", "expected a method name ([a-z0-9_]+)"},
+    {"methods_duplicate", 12, 5, "methods[2]", "duplicate method 'mht'"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(kBadCases),

@@ -134,6 +134,13 @@ struct SensorParams {
   int jpeg_quality = 0;              ///< 1..100, 0 = no JPEG round trip
 };
 
+/// One name of the optional top-level `methods` list, with its position for errors.
+struct MethodName {
+  std::string name;
+  int line = 0;  ///< 1-based
+  int column = 0;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;     ///< absolute path of the YAML file
@@ -152,6 +159,10 @@ struct Scenario {
   std::vector<TunnelSpec> tunnels;
   SensorParams sensor;
   std::vector<Expectation> expectations;  ///< from the optional `expect` map, in file order
+  /// `methods`, in file order, distinct, each of [a-z0-9_]+; empty: the harness' default set.
+  /// The names are not checked here: the harness checks them against its registry.
+  std::vector<MethodName> methods;
+  int methods_line = 0, methods_column = 0;  ///< position of the `methods` key (0: absent)
 };
 
 /// A rejected scenario: message() reads "file:line:column: field: what was expected".

@@ -79,3 +79,4 @@ sensor:
   jpeg_quality: 80
 sumo:
   step_length_s: 0.05
+methods: [mht_robust_hmm, mht, peer]

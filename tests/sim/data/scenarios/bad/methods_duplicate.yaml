@@ -1,0 +1,12 @@
+name: bad
+seed: 1
+duration_s: 10
+network:
+  nodes: ../networks/tiny.nod.xml
+  edges: ../networks/tiny.edg.xml
+ego:
+  route: [E0]
+methods:
+  - mht_robust_hmm
+  - mht
+  - mht
