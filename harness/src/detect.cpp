@@ -53,6 +53,7 @@
 #include "ades/ground_truth/lane_metrics.hpp"
 #include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
+#include "ades/harness/methods.hpp"
 #include "ades/harness/sign_training.hpp"
 #include "ades/pipeline/frame.hpp"
 #include "ades/pipeline/lane_detection.hpp"
@@ -194,7 +195,7 @@ std::string trim(const std::string& s) {
 /// Ground truth by image file name (without folders).
 std::map<std::string, std::vector<GtBox>> loadGtsdb(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw DetectInputError(path + ": cannot open the ground-truth file");
+  if (!f) throw InputError(path + ": cannot open the ground-truth file");
   static const char* const kFields[] = {"file", "left", "top", "right", "bottom", "classId"};
   std::map<std::string, std::vector<GtBox>> gt;
   std::string line;
@@ -210,9 +211,9 @@ std::map<std::string, std::vector<GtBox>> loadGtsdb(const std::string& path) {
     if (!t.empty() && t.back() == ';') fields.push_back("");
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
     if (fields.size() != 6)
-      throw DetectInputError(where + "expected 6 fields file;left;top;right;bottom;classId, got " +
-                             std::to_string(fields.size()));
-    if (fields[0].empty()) throw DetectInputError(where + "field 'file' is empty");
+      throw InputError(where + "expected 6 fields file;left;top;right;bottom;classId, got " +
+                       std::to_string(fields.size()));
+    if (fields[0].empty()) throw InputError(where + "field 'file' is empty");
     std::array<long, 5> v{};
     for (size_t i = 1; i < 6; ++i) {
       const std::string& s = fields[i];
@@ -220,25 +221,23 @@ std::map<std::string, std::vector<GtBox>> loadGtsdb(const std::string& path) {
       errno = 0;
       const long x = s.empty() ? 0 : std::strtol(s.c_str(), &end, 10);
       if (s.empty() || *end != '\0' || errno == ERANGE)
-        throw DetectInputError(where + "field '" + kFields[i] + "' ('" + s +
-                               "') is not an integer");
-      if (x < 0)
-        throw DetectInputError(where + "field '" + kFields[i] + "' (" + s + ") is negative");
+        throw InputError(where + "field '" + kFields[i] + "' ('" + s + "') is not an integer");
+      if (x < 0) throw InputError(where + "field '" + kFields[i] + "' (" + s + ") is negative");
       v[i - 1] = x;
     }
     if (v[2] < v[0])
-      throw DetectInputError(where + "field 'right' (" + fields[3] + ") is left of 'left' (" +
-                             fields[1] + ")");
+      throw InputError(where + "field 'right' (" + fields[3] + ") is left of 'left' (" + fields[1] +
+                       ")");
     if (v[3] < v[1])
-      throw DetectInputError(where + "field 'bottom' (" + fields[4] + ") is above 'top' (" +
-                             fields[2] + ")");
+      throw InputError(where + "field 'bottom' (" + fields[4] + ") is above 'top' (" + fields[2] +
+                       ")");
     GtBox b;
     b.box =
         cv::Rect2d(double(v[0]), double(v[1]), double(v[2] - v[0] + 1), double(v[3] - v[1] + 1));
     b.class_id = int(v[4]);
     gt[fs::path(fields[0]).filename().string()].push_back(b);
   }
-  if (f.bad()) throw DetectInputError(path + ": read error");
+  if (f.bad()) throw InputError(path + ": read error");
   return gt;
 }
 
@@ -484,7 +483,7 @@ LanePolyline labelPolyline(const TusimpleLane& xs, const std::vector<int>& h_sam
 /// TuSimple labels by file name (raw_file without folders). Errors name file:line:field.
 std::map<std::string, ground_truth::TusimpleRecord> loadLaneLabels(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw DetectInputError(path + ": cannot open the lane label file");
+  if (!f) throw InputError(path + ": cannot open the lane label file");
   std::map<std::string, ground_truth::TusimpleRecord> labels;
   std::map<std::string, int> first_line;
   std::string line;
@@ -496,20 +495,20 @@ std::map<std::string, ground_truth::TusimpleRecord> loadLaneLabels(const std::st
     try {
       r = ground_truth::parseTusimpleJsonLine(line, path, line_no);
     } catch (const std::exception& e) {
-      throw DetectInputError(e.what());
+      throw InputError(e.what());
     }
     const std::string where = path + ":" + std::to_string(line_no) + ": field 'raw_file': ";
     const std::string key = fs::path(r.raw_file).filename().string();
-    if (key.empty()) throw DetectInputError(where + "empty");
+    if (key.empty()) throw InputError(where + "empty");
     if (r.h_samples.empty())
-      throw DetectInputError(path + ":" + std::to_string(line_no) + ": field 'h_samples': empty");
+      throw InputError(path + ":" + std::to_string(line_no) + ": field 'h_samples': empty");
     const auto [it, fresh] = first_line.emplace(key, line_no);
     if (!fresh)
-      throw DetectInputError(where + "'" + key + "' is labelled already on line " +
-                             std::to_string(it->second));
+      throw InputError(where + "'" + key + "' is labelled already on line " +
+                       std::to_string(it->second));
     labels.emplace(key, std::move(r));
   }
-  if (f.bad()) throw DetectInputError(path + ": read error");
+  if (f.bad()) throw InputError(path + ": read error");
   return labels;
 }
 
@@ -539,16 +538,27 @@ void drawLanes(cv::Mat& img, const std::vector<LanePolyline>& lanes,
 
 int runDetect(const DetectOptions& opt) {
   // --- Validate everything before anything is written. -------------------------------------
-  if (opt.input.empty()) throw DetectInputError("no input given");
-  if (opt.out_dir.empty()) throw DetectInputError("no output folder given (--out)");
-  if (opt.detector != "ga" && opt.detector != "peer")
-    throw DetectInputError("--detector: '" + opt.detector + "' is not one of ga, peer");
+  if (opt.input.empty()) throw InputError("no input given");
+  if (opt.out_dir.empty()) throw InputError("no output folder given (--out)");
+  MethodSelection methods = opt.methods;
+  if (methods.lanes.empty()) methods.lanes = {kShippedLaneMethod};
+  if (methods.signs.empty()) methods.signs = {"ga"};
+  if (methods.lanes.size() > 1 || methods.signs.size() > 1)
+    throw InputError("--methods: ades detect runs one lane method and one sign detector; got " +
+                     opt.methods.str());
+  const LaneMethod* lane_method = findLaneMethod(methods.lanes[0]);
+  const SignDetectorEntry* sign_entry = findSignDetector(methods.signs[0]);
+  if (!lane_method) throw InputError("--methods: unknown lane method '" + methods.lanes[0] + "'");
+  if (!sign_entry) throw InputError("--methods: unknown sign detector '" + methods.signs[0] + "'");
+  const LaneDetectorEntry* lane_entry = findLaneDetector(lane_method->detector);
+  if (!lane_entry) throw std::logic_error("lane method " + lane_method->name + ": no detector");
+  const std::string& detector_name = sign_entry->name;
   if (!(opt.min_iou > 0.0 && opt.min_iou <= 1.0))
-    throw DetectInputError("--min-iou: " + std::to_string(opt.min_iou) + " is not in (0, 1]");
+    throw InputError("--min-iou: " + std::to_string(opt.min_iou) + " is not in (0, 1]");
   const fs::path input(opt.input);
   std::error_code ec;
   const fs::file_status st = fs::status(input, ec);
-  if (ec || !fs::exists(st)) throw DetectInputError(opt.input + ": no such file or folder");
+  if (ec || !fs::exists(st)) throw InputError(opt.input + ": no such file or folder");
 
   enum class Kind { kImage, kFolder, kVideo };
   Kind kind;
@@ -565,12 +575,12 @@ int runDetect(const DetectOptions& opt) {
       else
         ++ignored_files;
     }
-    if (ec) throw DetectInputError(opt.input + ": cannot list the folder: " + ec.message());
+    if (ec) throw InputError(opt.input + ": cannot list the folder: " + ec.message());
     std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
       return a.filename().string() < b.filename().string();
     });
     if (files.empty())
-      throw DetectInputError(opt.input + ": the folder has no image files (.png, .jpg, .ppm, ...)");
+      throw InputError(opt.input + ": the folder has no image files (.png, .jpg, .ppm, ...)");
   } else if (isImageFile(input)) {
     kind = Kind::kImage;
     files.push_back(input);
@@ -579,7 +589,7 @@ int runDetect(const DetectOptions& opt) {
   }
   const bool is_video = kind == Kind::kVideo;
   if (is_video && !opt.gt_file.empty())
-    throw DetectInputError(
+    throw InputError(
         "--gt needs an image or a folder of images: GTSDB ground truth lists "
         "images by file name");
 
@@ -606,11 +616,10 @@ int runDetect(const DetectOptions& opt) {
     try {
       cap.open(input.string());
     } catch (const cv::Exception& e) {
-      throw DetectInputError(opt.input + ": cannot open as a video: " + e.what());
+      throw InputError(opt.input + ": cannot open as a video: " + e.what());
     }
     if (!cap.isOpened())
-      throw DetectInputError(opt.input +
-                             ": not an image (by extension) and not a video OpenCV can open");
+      throw InputError(opt.input + ": not an image (by extension) and not a video OpenCV can open");
     frames_expected = std::max(0L, long(cap.get(cv::CAP_PROP_FRAME_COUNT)));
     const double f = cap.get(cv::CAP_PROP_FPS);
     if (f > 0.5 && f < 300) fps = f;
@@ -620,14 +629,14 @@ int runDetect(const DetectOptions& opt) {
   if (!opt.model_path.empty())
     model = std::make_unique<pipeline::SignClassificationModel>(loadSignModel(opt.model_path));
 
-  std::unique_ptr<pipeline::SignDetector> detector;
-  if (opt.detector == "ga")
-    detector = pipeline::makeGaSignDetector(pipeline::SignDetectorParams{}, opt.seed);
-  else
-    detector = pipeline::makePeerSignDetector();
+  SignDetectorConfig sign_config;
+  sign_config.seed = opt.seed;
+  const std::unique_ptr<pipeline::SignDetector> detector = sign_entry->make(sign_config);
 
-  const auto lane_detector = pipeline::makeMhtDetector(pipeline::robustMhtParams());
-  const auto lane_tracker = pipeline::makeHmmTracker();  // videos only
+  const auto lane_detector = lane_entry->make();
+  // Tracking needs a sequence: on images the method's detector runs alone.
+  const std::unique_ptr<pipeline::LaneTracker> lane_tracker =
+      is_video && lane_method->make_tracker ? lane_method->make_tracker() : nullptr;
   const cv::Size lane_frame(pipeline::kFrameWidth, pipeline::kFrameHeight);
 
   // --- Run. ------------------------------------------------------------------------------
@@ -678,8 +687,9 @@ int runDetect(const DetectOptions& opt) {
                img.cols > lane_frame.width ? cv::INTER_AREA : cv::INTER_LINEAR);
     const pipeline::LaneResult r = lane_detector->detect(small);
     std::vector<std::vector<cv::Point2d>> lines;
-    if (is_video) {
-      const auto tracks = pipeline::reportedTracks(lane_tracker->update(r.lanes));
+    if (lane_tracker) {
+      std::vector<pipeline::TrackedLane> tracks = lane_tracker->update(r.lanes);
+      if (lane_method->report == TrackReport::kReported) tracks = pipeline::reportedTracks(tracks);
       lines = pipeline::trackedLanePolylines(tracks, r, lane_frame);
     } else {
       lines = r.polylines;
@@ -698,7 +708,7 @@ int runDetect(const DetectOptions& opt) {
       r = detector->detect(img);
     } catch (const std::exception& e) {
       progress.breakLine();
-      throw std::runtime_error("the " + opt.detector + " detector failed on " + name +
+      throw std::runtime_error("the " + detector_name + " detector failed on " + name +
                                (frame >= 0 ? " frame " + std::to_string(frame) : "") + ": " +
                                e.what());
     }
@@ -834,7 +844,7 @@ int runDetect(const DetectOptions& opt) {
       std::string reason;
       const cv::Mat img = readImage(f, reason);
       if (img.empty()) {
-        if (kind == Kind::kImage) throw DetectInputError(f.string() + ": " + reason);
+        if (kind == Kind::kImage) throw InputError(f.string() + ": " + reason);
         warn("skipping " + f.string() + ": " + reason);
         skipped.push_back({f.filename().string(), reason});
         continue;
@@ -842,8 +852,8 @@ int runDetect(const DetectOptions& opt) {
       process(f.filename().string(), -1, img, f);
     }
     if (read == 0)
-      throw DetectInputError(opt.input + ": no readable image (" + std::to_string(skipped.size()) +
-                             " skipped)");
+      throw InputError(opt.input + ": no readable image (" + std::to_string(skipped.size()) +
+                       " skipped)");
   } else {
     cv::Mat frame;
     for (long k = 0; limit < 0 || k < limit; ++k) {
@@ -858,7 +868,7 @@ int runDetect(const DetectOptions& opt) {
       if (!ok) break;
       process(input.filename().string(), k, frame, input);
     }
-    if (read == 0) throw DetectInputError(opt.input + ": no frame could be read from the video");
+    if (read == 0) throw InputError(opt.input + ": no frame could be read from the video");
     const long wanted = limit >= 0 ? std::min(limit, frames_expected) : frames_expected;
     if (!ended_early && frames_expected > 0 && read < wanted) {
       ended_early = true;
@@ -879,7 +889,8 @@ int runDetect(const DetectOptions& opt) {
   Json sum;
   sum["input"] = opt.input;
   sum["input_kind"] = kind == Kind::kFolder ? "folder" : kind == Kind::kImage ? "image" : "video";
-  sum["detector"] = opt.detector;
+  sum["methods"] = {lane_method->name, sign_entry->name};
+  sum["detector"] = detector_name;
   sum["detector_name"] = detector->name();
   sum["seed"] = opt.seed;
   if (is_video) {
@@ -916,10 +927,14 @@ int runDetect(const DetectOptions& opt) {
   std::vector<std::string> lane_labels_missing;
   {
     Json lj;
-    lj["detector"] = "mht (robustMhtParams) on the frame resized to " +
+    lj["method"] = lane_method->name;
+    // The shipped detector keeps the wording summary.json has always had.
+    const std::string lane_detector_text =
+        lane_entry->name == "mht_robust" ? "mht (robustMhtParams)" : lane_entry->name;
+    lj["detector"] = lane_detector_text + " on the frame resized to " +
                      std::to_string(pipeline::kFrameWidth) + "x" +
                      std::to_string(pipeline::kFrameHeight);
-    lj["tracker"] = is_video ? Json(lane_tracker->name()) : Json();
+    lj["tracker"] = lane_tracker ? Json(lane_tracker->name()) : Json();
     lj["file"] = "lanes.tusimple.jsonl";
     lj["lanes"] = lane_count;
     lj["frames_with_lanes"] = frames_with_lanes;
@@ -1024,7 +1039,7 @@ int runDetect(const DetectOptions& opt) {
   const std::string unit = is_video ? "frame" : "image";
   std::cout << "read " << read << " " << unit << (read == 1 ? "" : "s") << " of " << opt.input;
   if (!skipped.empty()) std::cout << " (" << skipped.size() << " skipped)";
-  std::cout << " with the " << opt.detector << " detector: " << det_count[SignShape::kCircle]
+  std::cout << " with the " << detector_name << " detector: " << det_count[SignShape::kCircle]
             << " circles, " << det_count[SignShape::kTriangle] << " triangles; " << std::fixed
             << std::setprecision(1) << median << " ms per " << (is_video ? "frame" : "image")
             << " (median)\n";

@@ -4,7 +4,9 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
@@ -12,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ades/harness/detect.hpp"
+#include "ades/harness/input_error.hpp"
 #include "ades/harness/lane_bench.hpp"
 #include "ades/harness/run_loop.hpp"
 #include "ades/harness/scenario_world.hpp"
@@ -33,7 +36,7 @@ constexpr int kExitExpectationFailed = 3;
 
 int runCommand(const std::string& scenario_path, ades::harness::RunOptions opt, bool quiet) {
   const ades::sim::Scenario sc = ades::sim::loadScenario(scenario_path);  // validates first
-  ades::harness::validateExpectations(sc);
+  ades::harness::validateExpectations(sc, ades::harness::resolveMethods(sc, opt.methods));
   opt.progress = !quiet;
   const ades::harness::RunResult r = ades::harness::runScenario(sc, opt);
   ades::harness::printSummary(r, std::cout);
@@ -49,6 +52,7 @@ int renderCommand(const std::string& scenario_path, const std::string& out, long
   const ades::sim::Scenario sc = ades::sim::loadScenario(scenario_path);
   ades::harness::RunOptions opt;
   opt.write_outputs = false;
+  opt.methods = ades::harness::MethodSelection{};  // pictures only: nothing to detect
   opt.png_dir = out;
   opt.png_every = every;
   opt.max_frames = frames;
@@ -152,10 +156,11 @@ int main(int argc, char** argv) {
                   "Red mask for both sign detectors: thesis (Eq. 4.1 with Eq. 4.3, default) or "
                   "bad-light (ours: plus gray-world cast correction, alpha <= 1.3, chroma >= 20)")
       ->check(CLI::IsMember({"thesis", "bad-light"}));
-  bool no_peer = false;
-  run->add_flag("--no-peer", no_peer,
-                "Skip the peer sign detector (HoughCircles / approxPolyDP); signs_peer stays "
-                "empty");
+  std::vector<std::string> run_methods;
+  run->add_option("--methods", run_methods,
+                  "Methods to run, comma-separated: all, default, or names from `ades methods` "
+                  "(default: the scenario's `methods`, else mht_robust_hmm,mht,classical,ga)")
+      ->delimiter(',');
   std::string model_path;
   run->add_option("--model", model_path,
                   "Sign classification model (from `ades train`) for the GA's detections; "
@@ -239,8 +244,13 @@ int main(int argc, char** argv) {
   detect->add_option("input", detect_opt.input, "Video file, image file or folder of images")
       ->required();
   detect->add_option("--out", detect_opt.out_dir, "Output folder")->required();
-  detect->add_option("--detector", detect_opt.detector, "ga (thesis, default) or peer")
-      ->check(CLI::IsMember({"ga", "peer"}));
+  std::vector<std::string> detect_methods;
+  detect
+      ->add_option("--methods", detect_methods,
+                   "One lane method and one sign detector, comma-separated (`ades methods`); "
+                   "default mht_robust_hmm,ga; a list without a lane method keeps "
+                   "mht_robust_hmm, one without a sign detector keeps ga")
+      ->delimiter(',');
   detect->add_option("--seed", detect_opt.seed, "GA seed (default 0)");
   detect->add_option("--frames", detect_opt.max_frames, "Read at most N frames (or images)")
       ->check(CLI::NonNegativeNumber);
@@ -409,7 +419,14 @@ int main(int argc, char** argv) {
 
   try {
     if (run->parsed()) {
-      opt.sign_peer = !no_peer;
+      if (!run_methods.empty()) {
+        try {
+          opt.methods = ades::harness::parseMethods(run_methods);
+        } catch (const std::invalid_argument& e) {
+          std::cerr << "ades run: --methods: " << e.what() << "\n";
+          return kExitBadInput;
+        }
+      }
       if (model_path.empty() && !no_classify) {
         const std::filesystem::path def = std::filesystem::path(ADES_MODEL_DIR) / "default.model";
         if (std::filesystem::exists(def)) model_path = def.string();
@@ -473,6 +490,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (detect->parsed()) {
+      if (!detect_methods.empty()) {
+        try {
+          detect_opt.methods = ades::harness::parseMethods(detect_methods);
+        } catch (const std::invalid_argument& e) {
+          throw ades::harness::InputError(std::string("--methods: ") + e.what());
+        }
+      }
       detect_opt.progress = !detect_quiet;
       return ades::harness::runDetect(detect_opt);
     }
@@ -497,10 +521,7 @@ int main(int argc, char** argv) {
   } catch (const ades::renderer::RenderError& e) {
     std::cerr << "ades: renderer: " << e.what() << "\n";
     return kExitRunFailed;
-  } catch (const ades::harness::DetectInputError& e) {
-    std::cerr << "ades detect: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const ades::harness::TrainInputError& e) {
+  } catch (const ades::harness::InputError& e) {
     std::cerr << "ades: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const ades::pipeline::ModelFormatError& e) {

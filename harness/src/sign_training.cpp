@@ -166,9 +166,9 @@ struct Progress {
 }  // namespace
 
 SignDataset renderSignDataset(const SignDatasetOptions& opt) {
-  if (opt.scenes < 0 || opt.test_scenes < 0) throw TrainInputError("scenes: must not be negative");
-  if (opt.frame_step < 1) throw TrainInputError("frame_step: must be at least 1");
-  if (!(opt.sign_spacing_m > 0)) throw TrainInputError("sign_spacing_m: must be positive");
+  if (opt.scenes < 0 || opt.test_scenes < 0) throw InputError("scenes: must not be negative");
+  if (opt.frame_step < 1) throw InputError("frame_step: must be at least 1");
+  if (!(opt.sign_spacing_m > 0)) throw InputError("sign_spacing_m: must be positive");
   const std::vector<std::string> lighting =
       opt.lighting.empty() ? std::vector<std::string>{"day", "sunny", "overcast"} : opt.lighting;
   std::vector<sim::Lighting> presets;
@@ -176,7 +176,7 @@ SignDataset renderSignDataset(const SignDatasetOptions& opt) {
     try {
       presets.push_back(sim::lightingPreset(name));
     } catch (const std::invalid_argument& e) {
-      throw TrainInputError(std::string("lighting: ") + e.what());
+      throw InputError(std::string("lighting: ") + e.what());
     }
   }
 
@@ -198,7 +198,7 @@ SignDataset renderSignDataset(const SignDatasetOptions& opt) {
     slots = routeSlots(base, world.network(), opt.sign_spacing_m, drive_m);
   }
   if (slots.empty())
-    throw TrainInputError(opt.base_scenario + ": ego.route: no room for signs along the drive");
+    throw InputError(opt.base_scenario + ": ego.route: no room for signs along the drive");
 
   const std::vector<int> train_plan = classPlan(slots.size() * opt.scenes, opt.seed, false);
   const std::vector<int> test_plan = classPlan(slots.size() * opt.test_scenes, opt.seed, true);
@@ -350,8 +350,8 @@ namespace {
 // "file:line: field: what"; line <= 0 (a whole file, an image) leaves the line out.
 [[noreturn]] void inputError(const std::string& file, long line, const std::string& field,
                              const std::string& what) {
-  throw TrainInputError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-                        field + ": " + what);
+  throw InputError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + field +
+                   ": " + what);
 }
 
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -571,17 +571,16 @@ ModelSpec parseModelSpec(const std::string& text) {
   const std::string base = text.substr(0, colon);
   const auto plus = base.find('+');
   if (plus == std::string::npos || base.find('+', plus + 1) != std::string::npos)
-    throw TrainInputError(where + "expected FEATURE+CLASSIFIER[:key=value,...] (features: " +
-                          kFeatureNames + "; classifiers: " + kClassifierNames + ")");
+    throw InputError(where + "expected FEATURE+CLASSIFIER[:key=value,...] (features: " +
+                     kFeatureNames + "; classifiers: " + kClassifierNames + ")");
   ModelSpec spec;
   const std::string f = base.substr(0, plus), c = base.substr(plus + 1);
   const auto fk = pipeline::parseSignFeatureKind(f);
   if (!fk)
-    throw TrainInputError(where + "unknown feature '" + f + "' (accepted: " + kFeatureNames + ")");
+    throw InputError(where + "unknown feature '" + f + "' (accepted: " + kFeatureNames + ")");
   const auto ck = pipeline::parseClassifierKind(c);
   if (!ck)
-    throw TrainInputError(where + "unknown classifier '" + c + "' (accepted: " + kClassifierNames +
-                          ")");
+    throw InputError(where + "unknown classifier '" + c + "' (accepted: " + kClassifierNames + ")");
   spec.features.kind = *fk;
   spec.classifier.kind = *ck;
   if (colon == std::string::npos) return spec;
@@ -603,15 +602,14 @@ ModelSpec parseModelSpec(const std::string& text) {
       used = 0;
     }
     if (eq == std::string::npos || used == 0 || used != value.size() || !std::isfinite(v))
-      throw TrainInputError(where + "'" + mod + "': expected key=number " + accepted);
+      throw InputError(where + "'" + mod + "': expected key=number " + accepted);
     auto positiveInt = [&]() {
       if (v < 1 || v != std::floor(v))
-        throw TrainInputError(where + key + ": expected a positive integer, got " + value);
+        throw InputError(where + key + ": expected a positive integer, got " + value);
       return static_cast<int>(v);
     };
     auto positive = [&]() {
-      if (!(v > 0))
-        throw TrainInputError(where + key + ": expected a positive number, got " + value);
+      if (!(v > 0)) throw InputError(where + key + ": expected a positive number, got " + value);
       return v;
     };
     if (nn && key == "alpha") {
@@ -633,7 +631,7 @@ ModelSpec parseModelSpec(const std::string& text) {
     } else if (key == "grid_crop") {
       spec.features.grid.crop_px = positiveInt();
     } else {
-      throw TrainInputError(where + "unknown setting '" + key + "' " + accepted);
+      throw InputError(where + "unknown setting '" + key + "' " + accepted);
     }
   }
   return spec;
@@ -769,7 +767,7 @@ void runTrain(const TrainOptions& opt, std::ostream& os) {
     if (opt.epochs) s.classifier.nn.epochs = *opt.epochs;
     specs.push_back(s);
   }
-  if (specs.empty()) throw TrainInputError("--models: no model spec given");
+  if (specs.empty()) throw InputError("--models: no model spec given");
 
   std::string dataset_dir;
   const SignDataset d = loadOrRenderSignDataset(opt, &dataset_dir);

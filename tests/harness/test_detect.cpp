@@ -80,7 +80,7 @@ std::string gtLine(const std::string& file, int class_id) {
 TEST(Detect, HelpExplainsInputsOutputsAndExitCodes) {
   const Result r = runCli("detect --help");
   EXPECT_EQ(r.code, 0);
-  for (const char* s : {"signs.json", "summary.json", "--gt", "--annotate", "--detector", "folder",
+  for (const char* s : {"signs.json", "summary.json", "--gt", "--annotate", "--methods", "folder",
                         "video", "Exit codes", "--lane-gt", "lanes.tusimple.jsonl", "16:9"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
@@ -100,7 +100,7 @@ TEST(Detect, CorruptFileInAFolderIsSkippedAndCounted) {
   ASSERT_TRUE(
       cv::imwrite((d / "in" / "b_good.png").string(), drawnSign({480, 320}, kCentre, kRadius)));
   writeText(d / "in" / "notes.txt", "ignored: not an image by extension");
-  const Result r = runCli("detect " + q(d / "in") + " --detector peer -q --out " + q(d / "out"));
+  const Result r = runCli("detect " + q(d / "in") + " --methods peer -q --out " + q(d / "out"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("a_broken.jpg"), std::string::npos) << r.output;  // the warning
   const json signs = readJson(d / "out" / "signs.json");
@@ -122,7 +122,7 @@ TEST(Detect, FolderOfOnlyCorruptFilesExits2AndWritesNothing) {
   fs::create_directories(d / "in");
   writeText(d / "in" / "x.png", "not a PNG");
   writeText(d / "in" / "y.jpg", "");
-  const Result r = runCli("detect " + q(d / "in") + " --detector peer --out " + q(d / "out"));
+  const Result r = runCli("detect " + q(d / "in") + " --methods peer --out " + q(d / "out"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no readable image"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "out" / "signs.json"));
@@ -133,7 +133,7 @@ TEST(Detect, BadGtLineExits2NamingFileLineAndField) {
   const fs::path d = freshDir("bad_gt");
   ASSERT_TRUE(cv::imwrite((d / "a.png").string(), drawnSign({480, 320}, kCentre, kRadius)));
   writeText(d / "gt.txt", gtLine("a.png", 2) + "a.png;1;2;abc;4;1\n");
-  const Result r = runCli("detect " + q(d / "a.png") + " --detector peer --gt " + q(d / "gt.txt") +
+  const Result r = runCli("detect " + q(d / "a.png") + " --methods peer --gt " + q(d / "gt.txt") +
                           " --out " + q(d / "out"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("gt.txt:2:"), std::string::npos) << r.output;
@@ -141,7 +141,7 @@ TEST(Detect, BadGtLineExits2NamingFileLineAndField) {
   EXPECT_FALSE(fs::exists(d / "out"));
 
   writeText(d / "gt.txt", gtLine("a.png", 2) + "\n" + "a.png;1;2;3\n");
-  const Result r2 = runCli("detect " + q(d / "a.png") + " --detector peer --gt " + q(d / "gt.txt") +
+  const Result r2 = runCli("detect " + q(d / "a.png") + " --methods peer --gt " + q(d / "gt.txt") +
                            " --out " + q(d / "out"));
   EXPECT_EQ(r2.code, 2) << r2.output;
   EXPECT_NE(r2.output.find("gt.txt:3:"), std::string::npos) << r2.output;
@@ -150,8 +150,8 @@ TEST(Detect, BadGtLineExits2NamingFileLineAndField) {
 TEST(Detect, SchemaFieldsArePresent) {
   const fs::path d = freshDir("schema");
   ASSERT_TRUE(cv::imwrite((d / "sign.png").string(), drawnSign({480, 320}, kCentre, kRadius)));
-  const Result r = runCli("detect " + q(d / "sign.png") + " --detector peer --annotate -q --out " +
-                          q(d / "out"));
+  const Result r =
+      runCli("detect " + q(d / "sign.png") + " --methods peer --annotate -q --out " + q(d / "out"));
   ASSERT_EQ(r.code, 0) << r.output;
   const json signs = readJson(d / "out" / "signs.json");
   ASSERT_TRUE(signs.is_array());
@@ -194,8 +194,7 @@ TEST(Detect, VideoGivesOneEntryPerFrame) {
   const fs::path d = freshDir("video");
   const fs::path v = writeVideo(d / "clip.avi", 6);
   ASSERT_FALSE(v.empty()) << "no MJPG writer";
-  const Result r =
-      runCli("detect " + q(v) + " --detector peer --annotate -q --out " + q(d / "out"));
+  const Result r = runCli("detect " + q(v) + " --methods peer --annotate -q --out " + q(d / "out"));
   ASSERT_EQ(r.code, 0) << r.output;
   const json signs = readJson(d / "out" / "signs.json");
   ASSERT_EQ(signs.size(), 6u);
@@ -211,7 +210,7 @@ TEST(Detect, VideoGivesOneEntryPerFrame) {
   EXPECT_TRUE(fs::exists(d / "out" / "annotated" / "clip.mp4"));
 
   const Result r3 =
-      runCli("detect " + q(v) + " --detector peer --frames 3 -q --out " + q(d / "out3"));
+      runCli("detect " + q(v) + " --methods peer --frames 3 -q --out " + q(d / "out3"));
   ASSERT_EQ(r3.code, 0) << r3.output;
   EXPECT_EQ(readJson(d / "out3" / "signs.json").size(), 3u);
   EXPECT_EQ(readJson(d / "out3" / "summary.json")["ended_early"], false);
@@ -229,7 +228,7 @@ TEST(Detect, TruncatedVideoKeepsTheFramesRead) {
   }
   writeText(d / "cut.avi", bytes.substr(0, bytes.size() / 2));
   const Result r =
-      runCli("detect " + q(d / "cut.avi") + " --detector peer -q --out " + q(d / "out"));
+      runCli("detect " + q(d / "cut.avi") + " --methods peer -q --out " + q(d / "out"));
   if (r.code == 2) {
     // Some readers refuse an AVI without its index: then it is bad input, and nothing written.
     EXPECT_FALSE(fs::exists(d / "out" / "signs.json"));
@@ -250,8 +249,8 @@ TEST(Detect, VideoWithGtIsBadInput) {
   const fs::path v = writeVideo(d / "clip.avi", 2);
   ASSERT_FALSE(v.empty());
   writeText(d / "gt.txt", gtLine("clip.avi", 1));
-  const Result r = runCli("detect " + q(v) + " --detector peer --gt " + q(d / "gt.txt") +
-                          " --out " + q(d / "out"));
+  const Result r = runCli("detect " + q(v) + " --methods peer --gt " + q(d / "gt.txt") + " --out " +
+                          q(d / "out"));
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
@@ -264,7 +263,7 @@ json evaluate(const std::string& name, const std::string& detector, int class_id
   cv::imwrite((d / "in" / "00002.png").string(),
               cv::Mat(320, 480, CV_8UC3, cv::Scalar(110, 120, 115)));
   writeText(d / "gt.txt", gtLine("00001.ppm", class_id));
-  const Result r = runCli("detect " + q(d / "in") + " --detector " + detector + " --gt " +
+  const Result r = runCli("detect " + q(d / "in") + " --methods " + detector + " --gt " +
                           q(d / "gt.txt") + " -q --out " + q(d / "out"));
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("recall"), std::string::npos) << r.output;  // the table
@@ -381,7 +380,7 @@ TEST(DetectLanes, DrawnRoadGivesTwoLanesNearTheDrawnLines) {
   fs::create_directories(d / "in");
   ASSERT_TRUE(cv::imwrite((d / "in" / "road.png").string(), drawnRoad()));
   const Result r =
-      runCli("detect " + q(d / "in") + " --detector peer --annotate -q --out " + q(d / "out"));
+      runCli("detect " + q(d / "in") + " --methods peer --annotate -q --out " + q(d / "out"));
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<json> lines = readJsonLines(d / "out" / "lanes.tusimple.jsonl");
   ASSERT_EQ(lines.size(), 1u);
@@ -423,7 +422,7 @@ TEST(DetectLanes, LabelsOnTheDrawnLinesScoreHighShiftedOnesLow) {
   writeText(d / "resampled.jsonl", roadLabel("road.png", 0.0, rows));
   for (const char* f : {"right", "resampled", "shifted"}) {
     const fs::path out = d / (std::string("out_") + f);
-    const Result r = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+    const Result r = runCli("detect " + q(d / "road.png") + " --methods peer --lane-gt " +
                             q(d / (std::string(f) + ".jsonl")) + " -q --out " + q(out));
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("TuSimple accuracy"), std::string::npos) << r.output;
@@ -448,7 +447,7 @@ TEST(DetectLanes, LabelledFrameNotReadCountsAsMissing) {
   const fs::path d = freshDir("lanes_missing");
   ASSERT_TRUE(cv::imwrite((d / "road.png").string(), drawnRoad()));
   writeText(d / "gt.jsonl", roadLabel("road.png", 0.0) + roadLabel("elsewhere.png", 0.0));
-  const Result r = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+  const Result r = runCli("detect " + q(d / "road.png") + " --methods peer --lane-gt " +
                           q(d / "gt.jsonl") + " -q --out " + q(d / "out"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("elsewhere.png"), std::string::npos) << r.output;  // the warning
@@ -464,7 +463,7 @@ TEST(DetectLanes, MalformedLabelFileExits2NamingFileAndLine) {
   writeText(d / "gt.jsonl", roadLabel("road.png", 0.0) +
                                 R"({"lanes": [[1, 2]], "h_samples": [324], )" +
                                 R"("raw_file": "b.png"})" + "\n");
-  const Result r = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+  const Result r = runCli("detect " + q(d / "road.png") + " --methods peer --lane-gt " +
                           q(d / "gt.jsonl") + " --out " + q(d / "out"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("gt.jsonl:2:"), std::string::npos) << r.output;
@@ -472,7 +471,7 @@ TEST(DetectLanes, MalformedLabelFileExits2NamingFileAndLine) {
   EXPECT_FALSE(fs::exists(d / "out"));
 
   writeText(d / "gt.jsonl", "\n{not json\n");
-  const Result r2 = runCli("detect " + q(d / "road.png") + " --detector peer --lane-gt " +
+  const Result r2 = runCli("detect " + q(d / "road.png") + " --methods peer --lane-gt " +
                            q(d / "gt.jsonl") + " --out " + q(d / "out"));
   EXPECT_EQ(r2.code, 2) << r2.output;
   EXPECT_NE(r2.output.find("gt.jsonl:2:"), std::string::npos) << r2.output;
@@ -487,7 +486,7 @@ TEST(DetectLanes, VideoFramesAreTrackedOneLinePerFrame) {
   for (int k = 0; k < 5; ++k) w.write(road);
   w.release();
   const Result r =
-      runCli("detect " + q(d / "road.avi") + " --detector peer -q --out " + q(d / "out"));
+      runCli("detect " + q(d / "road.avi") + " --methods peer -q --out " + q(d / "out"));
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<json> lines = readJsonLines(d / "out" / "lanes.tusimple.jsonl");
   ASSERT_EQ(lines.size(), 5u);

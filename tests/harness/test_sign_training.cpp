@@ -135,7 +135,7 @@ std::string readText(const fs::path& p) {
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const TrainInputError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";

@@ -2,21 +2,22 @@
 /// `ades detect`: the pipeline on real footage (an image, a folder of images or a video) at
 /// any resolution, writing signs.json, lanes.tusimple.jsonl and summary.json; optionally
 /// evaluated against GTSDB-style sign ground truth and TuSimple-style lane labels.
-#include <stdexcept>
 #include <string>
+
+#include "ades/harness/input_error.hpp"
+#include "ades/harness/methods.hpp"
 
 namespace ades::harness {
 
-/// Bad input the user can fix (nothing readable, bad ground-truth line, bad option value):
-/// the CLI prints it and exits 2.
-struct DetectInputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 struct DetectOptions {
-  std::string input;            ///< a video, an image or a folder of images
-  std::string out_dir;          ///< signs.json and summary.json (and annotated/) go here
-  std::string detector = "ga";  ///< "ga" (thesis) or "peer" (HoughCircles / approxPolyDP)
+  std::string input;    ///< a video, an image or a folder of images
+  std::string out_dir;  ///< signs.json and summary.json (and annotated/) go here
+  /// At most one lane method and one sign detector of the registry (methods.hpp). A list that
+  /// names no lane method keeps the shipped one (mht_robust_hmm), one that names no sign
+  /// detector keeps the GA, so `--methods peer` swaps the sign detector alone. A tracked
+  /// method runs its tracker on videos only: independent images are no sequence, so there its
+  /// detector runs alone.
+  MethodSelection methods{{kShippedLaneMethod}, {"ga"}};
   std::string gt_file;          ///< GTSDB gt.txt (file;left;top;right;bottom;classId); empty: none
   unsigned long long seed = 0;  ///< GA seed
   long max_frames = -1;         ///< videos: frames to read at most; -1 all
@@ -31,7 +32,7 @@ struct DetectOptions {
   bool progress = true;  ///< progress lines on stderr
 };
 
-/// Runs the detector; returns the process exit code (0 ok). Throws DetectInputError for
+/// Runs the detectors; returns the process exit code (0 ok). Throws InputError for
 /// bad input and std::runtime_error when an output cannot be written.
 int runDetect(const DetectOptions& options);
 

@@ -13,17 +13,11 @@
 #include <opencv2/core.hpp>
 
 #include "ades/ground_truth/sign_classification_scoring.hpp"
+#include "ades/harness/input_error.hpp"
 #include "ades/pipeline/sign_model.hpp"
 #include "ades/pipeline/sign_types.hpp"
 
 namespace ades::harness {
-
-/// Thrown for unusable inputs (dataset files, model specs); the message names the file, line
-/// and field. The CLI turns it into exit code 2.
-class TrainInputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// One extracted sign interior with its true class.
 struct SignSample {
@@ -70,7 +64,7 @@ SignDataset renderSignDataset(const SignDatasetOptions& options);
 /// visible_fraction, split, lighting), crops.png (a mosaic of the 64x64 crops, 1-bit PNG,
 /// row-major in sample order) and views.json (the view counts); written atomically.
 void writeSignDataset(const SignDataset& d, const std::string& dir);
-/// Throws TrainInputError naming the file, line and field.
+/// Throws InputError naming the file, line and field.
 SignDataset readSignDataset(const std::string& dir);
 
 /// A feature + classifier pair, written "grid+delta_rule", "surf+svm_poly", "hog+svm_linear",
@@ -81,7 +75,7 @@ struct ModelSpec {
   pipeline::ClassifierParams classifier;
   std::string name() const;
 };
-/// Throws TrainInputError on an unknown feature or classifier name.
+/// Throws InputError on an unknown feature or classifier name.
 ModelSpec parseModelSpec(const std::string& text);
 
 /// Held-out (or any) evaluation of a model on samples.
