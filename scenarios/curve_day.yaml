@@ -28,7 +28,7 @@ scenery:
   building_density: 0.2
   tree_density: 0.5
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.315, precision 0.321; see README, "Scenario library").
+# (MHT recall 0.315, precision 0.321; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.28}
   lanes.mht.precision: {min: 0.28}
@@ -36,7 +36,7 @@ expect:
   # GA sign detector (ades run, signs.*): guards 10% under 0.981 / 0.954.
   signs.circle.tpr: {min: 0.88}
   signs.triangle.tpr: {min: 0.86}
-  # Tracked lanes (lanes.tracked_method: the MHT with the issue-6 options, then the HMM), by
+  # Tracked lanes (lanes.tracked_method: the MHT with robustMhtParams(), then the HMM), by
   # TuSimple and CULane rules: measured 0.920 / 0.931, lateral error at 20 m median 0.021 m.
   lanes.tusimple.accuracy: {min: 0.87}
   lanes.culane.f1: {min: 0.88}

@@ -26,7 +26,7 @@ scenery:
   building_density: 0.4
   tree_density: 0.5
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.000, precision undefined: no detections; see README, "Scenario library").
+# (MHT recall 0.000, precision undefined: no detections; see docs/results.md, "Scenario library").
 # The MHT finds no marking here (Table 3.2's fixed thresholds, thesis Section 6), so the
 # thresholds guard the ground truth the world provides instead.
 expect:

@@ -27,7 +27,7 @@ scenery:
 sensor:
   noise_sigma: 1
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.369, precision 0.37; see README, "Scenario library").
+# (MHT recall 0.369, precision 0.37; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.33}
   lanes.mht.precision: {min: 0.33}

@@ -1,5 +1,5 @@
 # Ego manoeuvres for the lane trackers: 20 s on the straight 2+2-lane road (two 3.5 m lanes per
-# direction, 1500 m), clear day, no traffic. Format: README.md, "Scenario format" (ego.maneuvers).
+# direction, 1500 m), clear day, no traffic. Format: docs/scenario_format.md (ego.maneuvers).
 # What it is for: lane markings that move across the image because the ego moves, not the
 # road. The ego changes to the left lane, slows down, drifts sideways inside that lane and back,
 # and changes back to the right lane; each time the dashed line between the two lanes passes

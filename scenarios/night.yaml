@@ -36,7 +36,7 @@ sensor:
   shot_noise: 1
   auto_exposure: true
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.446, precision 0.447; see README, "Scenario library").
+# (MHT recall 0.446, precision 0.447; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.4}
   lanes.mht.precision: {min: 0.4}

@@ -37,7 +37,7 @@ sensor:
   jpeg_quality: 80
   vignetting: 0.2
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.332, precision 0.726; see README, "Scenario library").
+# (MHT recall 0.332, precision 0.726; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.29}
   lanes.mht.precision: {min: 0.65}

@@ -30,7 +30,7 @@ scenery:
   building_density: 0.5
   tree_density: 0.5
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.460, precision 0.824; see README, "Scenario library").
+# (MHT recall 0.460, precision 0.824; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.41}
   lanes.mht.precision: {min: 0.74}

@@ -40,12 +40,13 @@ scenery:
     - [0.62, 0.30, 0.22]
     - [0.72, 0.68, 0.60]
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.482, precision 0.67; see README, "Scenario library").
+# (MHT recall 0.482, precision 0.67; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.43}
   lanes.mht.precision: {min: 0.6}
   signs_gt.views_counted: {min: 251}
-  # GA sign detector (ades run, signs.*): the issue-4 target FP <= 0.1 per frame; TPR guards 10% under 0.903 / 0.568.
+  # GA sign detector (ades run, signs.*): the target set for false positives among red clutter,
+  # FP <= 0.1 per frame; TPR guards 10% under 0.903 / 0.568.
   signs.circle.tpr: {min: 0.81}
   signs.triangle.tpr: {min: 0.51}
   signs.fp_per_frame: {max: 0.1}

@@ -32,12 +32,13 @@ scenery:
   building_setback_m: [1, 3]
   lamp_spacing_m: 40
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.178, precision 0.646; see README, "Scenario library").
+# (MHT recall 0.178, precision 0.646; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.16}
   lanes.mht.precision: {min: 0.58}
   signs_gt.views_counted: {min: 478}
-  # GA sign detector (ades run, signs.*): the issue-4 targets.
+  # GA sign detector (ades run, signs.*): the targets set for the thesis' detector (not guards
+  # under a measurement).
   signs.circle.tpr: {min: 0.95}
   signs.triangle.tpr: {min: 0.9}
   signs.fp_per_frame: {max: 0.05}

@@ -1,5 +1,5 @@
 # The default scenario: 30 s on a straight two-way road (one 3.5 m lane per direction, 2000 m),
-# clear day, standard white markings. Format: README.md, "Scenario format".
+# clear day, standard white markings. Format: docs/scenario_format.md.
 # What it is for: the baseline every other scenario is compared with. Lane detection on the
 # easiest road must stay near perfect (expect 0.95). Signs of all four families stand along it,
 # placed by hand and scattered; the roadside scenery is kept low and set back so that its
@@ -41,7 +41,8 @@ expect:
   lanes.mht.recall: {min: 0.95}
   lanes.mht.precision: {min: 0.95}
   signs_gt.views_counted: {min: 523}
-  # GA sign detector (ades run, signs.*): the issue-4 targets.
+  # GA sign detector (ades run, signs.*): the targets set for the thesis' detector (not guards
+  # under a measurement).
   signs.circle.tpr: {min: 0.95}
   signs.triangle.tpr: {min: 0.9}
   signs.fp_per_frame: {max: 0.05}
@@ -50,7 +51,7 @@ expect:
   classification.circle.error_rate: {max: 0.15}
   classification.triangle.error_rate: {max: 0.05}
   classification.overall.error_rate: {max: 0.10}
-  # Tracked lanes (lanes.tracked_method: the MHT with the issue-6 options, then the HMM), by
+  # Tracked lanes (lanes.tracked_method: the MHT with robustMhtParams(), then the HMM), by
   # TuSimple and CULane rules: measured 0.993 / 0.980, lateral error at 20 m median 0.004 m.
   lanes.tusimple.accuracy: {min: 0.95}
   lanes.culane.f1: {min: 0.93}

@@ -35,7 +35,7 @@ sensor:
   auto_exposure: true
   auto_exposure_tau_s: 0.8
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.941, precision 0.945; see README, "Scenario library").
+# (MHT recall 0.941, precision 0.945; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.84}
   lanes.mht.precision: {min: 0.85}

@@ -42,14 +42,14 @@ scenery:
   tree_density: 0.4
   lamp_spacing_m: 30
 # Regression thresholds, about 10% under what this scenario measured when they were set
-# (MHT recall 0.156, precision 0.3; see README, "Scenario library").
+# (MHT recall 0.156, precision 0.3; see docs/results.md, "Scenario library").
 expect:
   lanes.mht.recall: {min: 0.14}
   lanes.mht.precision: {min: 0.26}
   signs_gt.views_counted: {min: 131}
   # GA sign detector (ades run, signs.*): guard 10% under 0.970.
   signs.circle.tpr: {min: 0.87}
-  # Tracked lanes (lanes.tracked_method: the MHT with the issue-6 options, then the HMM), by
+  # Tracked lanes (lanes.tracked_method: the MHT with robustMhtParams(), then the HMM), by
   # TuSimple and CULane rules: measured 0.846 / 0.871, lateral error at 20 m median 0.023 m.
   lanes.tusimple.accuracy: {min: 0.80}
   lanes.culane.f1: {min: 0.82}
