@@ -1,6 +1,6 @@
 // Sign features (thesis 5.1.1-5.1.3, HOG peer) and features + delta-rule scores per sign, on
-// drawn 64x64 interiors (black pictogram on white, as extraction gives), one core. Targets
-// (issue 5): grid + NN <= 0.05 ms, U-SURF + NN <= 1 ms per sign.
+// drawn 64x64 interiors (black pictogram on white, as extraction gives), one core. Speed
+// targets per sign: grid + NN <= 0.05 ms, U-SURF + NN <= 1 ms (figures in docs/results.md).
 #include <benchmark/benchmark.h>
 
 #include <string>

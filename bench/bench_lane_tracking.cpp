@@ -47,7 +47,7 @@ void runMhtHmm(benchmark::State& state, const ades::pipeline::MhtParams& p, bool
   state.counters["tracks_per_frame"] = double(tracks) / double(state.iterations());
 }
 
-/// The thesis' MHT (Table 3.2 remap, lines) and HMM: the issue-6 speed target.
+/// The thesis' MHT (Table 3.2 remap, lines) and HMM: the speed target, <= 0.3 ms per frame.
 void BM_LanesMhtHmm(benchmark::State& state) {
   runMhtHmm(state, {}, false);
 }

@@ -1,4 +1,4 @@
-// Sign feature tests (issue 5; thesis Sections 5.1.1-5.1.3).
+// Sign feature tests (thesis Sections 5.1.1-5.1.3).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// U-SURF tests (issue 5).
+// U-SURF tests (our upright SURF after Bay et al., for the features of thesis Section 5.1.3).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -31,9 +31,9 @@ struct RemapParams {
   /// fraction in (0, 1]. The median: on the day preset's ROI (docs/presets.png) the 80-95th
   /// percentiles already fall on the sidewalk and the markings, the median stays on asphalt.
   double adaptive_percentile = 0.5;
-  /// channel value of that percentile on a normal day frame: 90 on the day preset's ROI
-  /// (docs/presets.png; sunny 94, overcast 79, dusk 54, rain 73) and on the drawn test road,
-  /// so a day frame gets Table 3.2's 175 / 195 (calibration ours).
+  /// channel value of that percentile on a normal day frame: the day preset's ROI and the drawn
+  /// test road, so a day frame gets Table 3.2's 175 / 195 (calibration ours; the levels of the
+  /// presets are in docs/results.md, "Tuning measurements behind defaults").
   double adaptive_ref_level = 90.0;
   /// |s - 1| at or below this keeps Table 3.2 exactly (day-like frames are not perturbed; ours)
   double adaptive_dead_band = 0.15;
@@ -47,19 +47,19 @@ struct RemapParams {
   /// a sunlit pavement passes Table 3.2 but is bright on one side; a run touching the frame's
   /// edge is judged by its other side only.
   bool ridge_check = false;
-  /// side / run brightness: a curb top 195 beside its sidewalk 163 is 0.84 (dropped), a marking
-  /// 243 beside a sunlit kerb face 186 is 0.77 (kept; curve_day's left edge)
+  /// side / run brightness, set between a light curb top beside its sidewalk (dropped) and a
+  /// marking beside a sunlit kerb face (kept; curve_day's left edge); levels in docs/results.md
   double ridge_ratio = 0.8;
   int ridge_side_px = 6;  ///< px beyond each end searched for the dark side (past anti-aliasing)
   int ridge_max_run_px = 48;  ///< px, longest run kept: wider than a slanted edge line up close
   /// With ridge_check, pixels are first marked where min(R, G) > ridge_threshold_scale x
   /// low_max (after adaptation): the ridge test, relative to each run's own brightness, then
-  /// decides, so a marking in a building's shadow (165 on asphalt 56 in urban_grid_traffic)
-  /// survives beside sunlit ones (245 on 89) in the same frame, where one global level cannot
-  /// serve both. 1 keeps Table 3.2's threshold.
+  /// decides, so a marking in a building's shadow (urban_grid_traffic) survives beside sunlit
+  /// ones in the same frame, where one global level cannot serve both (levels in
+  /// docs/results.md). 1 keeps Table 3.2's threshold.
   double ridge_threshold_scale = 0.6;
-  /// Each run is first cut to its pixels at least this x its brightest: a marking (245) touching
-  /// a lighter gutter (124) or curb top (195) is split from them before the side test.
+  /// Each run is first cut to its pixels at least this x its brightest: a marking touching a
+  /// lighter gutter or curb top is split from them before the side test.
   double ridge_core_ratio = 0.85;
 };
 
@@ -105,8 +105,8 @@ struct MhtParams {
   int extend_max_off_rows = 2;  ///< rows
   /// px, the far end is extended by at most this many rows (0: up to the ROI top). Straight
   /// ahead the boundary goes on; on a bend it turns away from the end segment's direction. 24
-  /// (ours, from the library: curve_day CULane F1 0.89 unlimited, 0.93 at 24, straight_day
-  /// TuSimple accuracy 0.998 unlimited, 0.993 at 24).
+  /// (ours, from the library: the cap gains more on the bend than it costs on the straight;
+  /// figures in docs/results.md, "Tuning measurements behind defaults").
   double extend_far_max_rows = 0.0;
   /// deg, candidates within this of horizontal in the image are dropped before grouping (ours;
   /// 0 keeps all, the thesis). A forward camera sees lane boundaries slanted; near-horizontal

@@ -209,8 +209,8 @@ std::vector<TrackedLane> reportedTracks(const std::vector<TrackedLane>& tracks,
 /// the LaneResult whose `lanes` were passed to update()); with apply_smoothing, shifted along
 /// each row by the tracker's correction, x_tracked_line(v) - x_detected_line(v). Off by
 /// default: on a bend the thesis' HMM (no velocity) lags the lane's (r, theta), and the shift
-/// bends the curve away from the marking (curve_day, robust MHT + HMM: CULane F1 0.72 with the
-/// shift, 0.89 without; straight_day 0.980 either way). A coasting track, or a detection
+/// bends the curve away from the marking; on a straight road it changes nothing (figures in
+/// docs/results.md, "Tuning measurements behind defaults"). A coasting track, or a detection
 /// without a polyline, gives its line clipped to the ROI (linePolyline()). Empty polylines (a
 /// line outside the ROI) are kept, so indices match `tracks`.
 std::vector<std::vector<cv::Point2d>> trackedLanePolylines(const std::vector<TrackedLane>& tracks,

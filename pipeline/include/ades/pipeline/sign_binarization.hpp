@@ -42,8 +42,8 @@ struct CropStats {
 CropStats cropStats(const cv::Mat& bgr, const BinarizationParams& p = {});
 
 /// The bad-light setting (ours): Eq. 4.3 plus gray-world cast correction, α capped at 1.3
-/// and a chroma floor of 20. Measured with the GA: dusk circles 0 -> 0.99, night 0.44 -> 0.78,
-/// fog 0.26 -> 0.48, day scenarios within one view (README, "Measured figures").
+/// and a chroma floor of 20. With the GA it recovers most signs at dusk and many at night and in
+/// fog, and leaves the day scenarios as they were (figures in docs/results.md).
 inline BinarizationParams badLightBinarization() {
   BinarizationParams p;
   p.cast_correction = true;

@@ -100,7 +100,7 @@ struct SymmetryParams {
   /// thinnest in two directions at least, else the rim merges with red around it (ours).
   double max_rim_spread = 2.0;
   /// Red share of the white interior at most, sampled on the inner outline shrunk to 1/4, 1/2
-  /// and 3/4 (ours; a blurred prohibition bar covers up to ~30% of these points).
+  /// and 3/4 (ours; above the share a blurred prohibition bar covers, docs/results.md).
   double max_inner_red = 0.35;
 };
 

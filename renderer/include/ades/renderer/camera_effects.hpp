@@ -30,10 +30,11 @@
 ///     Y = 0.2126 R + 0.7152 G + 0.0722 B (sRGB decoded, each pixel floored at 1e-3) over the
 ///     road region: the lower half of the output frame without its outer eighths left and right
 ///     (every second row and column). The sky is left out because it would set the exposure
-///     for itself and darken the road: the mean over the central region put the default
-///     daylight road at exposure 0.37. The log-average keeps the few bright markings from doing
-///     the same. The target is Reinhard's key, mid grey kTargetLuminance = 0.18 (sRGB 118/255,
-///     0.46 x 255); the default daylight straight road settles at exposure ~1.2. The frame was
+///     for itself and darken the road (the mean over the central region underexposed the
+///     default daylight road badly; docs/results.md). The log-average keeps the few bright
+///     markings from doing the same. The target is Reinhard's key, mid grey
+///     kTargetLuminance = 0.18 (sRGB 118/255, 0.46 x 255); the default daylight straight road
+///     then settles near exposure 1. The frame was
 ///     rendered at exposure(), so with a linear response (the renderer's tone map is linear
 ///     below 0.8) the exposure that brings the meter to the target is exposure() x target /
 ///     meter; exposure() follows it with a first-order lag in log space:

@@ -53,8 +53,9 @@ using sim::kIdVehicleBase;
 /// - Headlights (headlight_intensity): two low beams 0.6 m below and 1.5 m ahead of the
 ///   camera, +-0.7 m to the sides, axis 1.5 deg down with a cut-off above the horizontal (12 %
 ///   spill), reaching about 60 m. Calibration: at exposure 1 and intensity 1 the road 5 m ahead
-///   is about as bright as the dusk preset's road (sRGB ~ 25-30), so a night preset wants an
-///   exposure of about 2-4 (or auto exposure). Other vehicles' lamps glow by the same intensity.
+///   is about as bright as the dusk preset's road (level in docs/results.md), so a night preset
+///   wants an exposure of about 2-4 (or auto exposure). Other vehicles' lamps glow by the same
+///   intensity.
 /// - Street lamps (lamp_intensity): the 8 nearest lamp heads (ranked from 20 m ahead; the
 ///   farthest fade out) light with 60 / d^2, mostly downward, within 40 m; their heads and lit
 ///   building windows glow with lamp_intensity.
@@ -62,10 +63,9 @@ using sim::kIdVehicleBase;
 ///   (view . normal) (markings x 6) toward the camera.
 /// - Rain (0..1): wet asphalt (albedo down to 35 % in wet patches, a Fresnel sheen of the sky,
 ///   vertical streaks of the sun and the lamps), darker markings and verges, and the veil.
-/// Cost at 512x288 on 2 llvmpipe threads (median, RendererTiming in
-/// tests/renderer/test_renderer.cpp): about 2 ms without a world, 4 ms for a town with 20 signs
-/// and 30 vehicles, 6 ms with its shadows. render() allocates nothing per frame once its output
-/// and its vehicle list have reached their sizes.
+/// Cost at 512x288 on 2 llvmpipe threads: RendererTiming in tests/renderer/test_renderer.cpp
+/// measures it (figures in docs/results.md, "Speed"). render() allocates nothing per frame once
+/// its output and its vehicle list have reached their sizes.
 class Renderer {
  public:
   /// Creates the offscreen context for frames of camera.width x camera.height. Throws
