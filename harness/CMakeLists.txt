@@ -1,7 +1,17 @@
 add_library(ades_harness
   src/run_loop.cpp
+  src/frame_source.cpp
+  src/lane_method_runner.cpp
+  src/run_outputs.cpp
+  src/run_report.cpp
+  src/run_expect.cpp
+  src/run_summary.cpp
   src/scenario_world.cpp
   src/detect.cpp
+  src/detect_gtsdb.cpp
+  src/detect_inputs.cpp
+  src/detect_lanes.cpp
+  src/detect_report.cpp
   src/sign_tables.cpp
   src/sign_training.cpp
   src/sign_tables_5.cpp
@@ -13,9 +23,10 @@ add_library(ades_harness
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
 target_link_libraries(ades_harness
   PUBLIC ades::options ades::sim ades::renderer ades::ground_truth ades::pipeline
-  PRIVATE nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc opencv_imgcodecs)
+  PRIVATE Threads::Threads nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc opencv_imgcodecs)
 
 add_executable(ades src/main.cpp)
 target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11 opencv_imgcodecs opencv_imgproc)

@@ -16,22 +16,7 @@ namespace fs = std::filesystem;
 namespace ades::harness {
 namespace {
 
-// Method name in RunResult::lane_methods and the stage that times it.
-struct Method {
-  const char* name;
-  const char* stage;
-};
-constexpr Method kMethods[] = {{"mht", "lanes_mht"},
-                               {"mht_hmm", "lanes_mht"},  // + lanes_tracking, added below
-                               {"mht_hmm_adaptive", "lanes_mht"},
-                               {"mht_adaptive", "lanes_mht_adaptive"},
-                               {"mht_robust", "lanes_mht_robust"},
-                               {"mht_robust_hmm", "lanes_mht_robust"},  // + its tracking
-                               {"classical", "lanes_classical"},
-                               {"houghp", "lanes_houghp"},
-                               {"udacity", "lanes_udacity"}};
-
-double stageMs(const RunResult& r, const char* stage) {
+double stageMs(const RunResult& r, const std::string& stage) {
   const auto it = r.timing.find(stage);
   return it == r.timing.end() ? NAN : it->second.median_ms;
 }
@@ -64,26 +49,25 @@ void runLaneBench(const LaneBenchOptions& opt, std::ostream& os) {
     ro.write_outputs = false;
     ro.progress = opt.progress;
     ro.max_frames = opt.max_frames;
-    ro.sign_peer = false;
+    // Lanes only: no sign detector, no classification.
+    ro.methods = MethodSelection{opt.methods, {}};
     const RunResult r = runScenario(sc, ro);
-    for (const Method& m : kMethods) {
-      const auto it = r.lane_methods.find(m.name);
+    for (const std::string& name : opt.methods) {
+      const auto it = r.lane_methods.find(name);
       if (it == r.lane_methods.end()) continue;
       const LaneMethodTotals& t = it->second;
-      double ms = stageMs(r, m.stage);
-      if (std::string(m.name) == "mht_hmm") ms += stageMs(r, "lanes_tracking");
-      if (std::string(m.name) == "mht_robust_hmm") ms += stageMs(r, "lanes_tracking_robust");
-      md << "| " << sc.name << " | " << m.name << " | " << fixed(t.thesis.f1(), 3) << " | "
+      const double ms = stageMs(r, "lanes_" + name);  // detector + tracker
+      md << "| " << sc.name << " | " << name << " | " << fixed(t.thesis.f1(), 3) << " | "
          << fixed(t.tusimple.accuracy(), 3) << " | " << fixed(t.tusimple.fp(), 3) << " | "
          << fixed(t.tusimple.fn(), 3) << " | " << fixed(t.culane.f1(), 3) << " | " << fixed(ms, 3)
          << " |\n";
-      csv << sc.name << ',' << m.name << ',' << fixed(t.thesis.f1(), 4) << ','
+      csv << sc.name << ',' << name << ',' << fixed(t.thesis.f1(), 4) << ','
           << fixed(t.tusimple.accuracy(), 4) << ',' << fixed(t.tusimple.fp(), 4) << ','
           << fixed(t.tusimple.fn(), 4) << ',' << fixed(t.culane.f1(), 4) << ',' << fixed(ms, 4)
           << '\n';
       j.push_back(
           {{"scenario", sc.name},
-           {"method", m.name},
+           {"method", name},
            {"frames", r.frames},
            {"thesis_f1", num(t.thesis.f1())},
            {"tusimple",

@@ -74,11 +74,9 @@ const std::vector<LaneMethod>& laneMethods() {
 
 const std::vector<SignDetectorEntry>& signDetectors() {
   static const std::vector<SignDetectorEntry> kList = {
-      {"ga",
-       [](const SignDetectorConfig& c) { return pipeline::makeGaSignDetector(c.ga, c.seed); },
+      {"ga", [](const SignDetectorConfig& c) { return pipeline::makeGaSignDetector(c.ga, c.seed); },
        true, "thesis: Eq. 4.1 red mask, GA template fit, radial symmetry, tracking (Chapter 4)"},
-      {"peer",
-       [](const SignDetectorConfig& c) { return pipeline::makePeerSignDetector(c.peer); },
+      {"peer", [](const SignDetectorConfig& c) { return pipeline::makePeerSignDetector(c.peer); },
        false, "peer: OpenCV HoughCircles and approxPolyDP on the same red mask"},
   };
   return kList;

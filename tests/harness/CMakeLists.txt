@@ -20,3 +20,6 @@ target_compile_definitions(test_classify_run PRIVATE ADES_CLI="$<TARGET_FILE:ade
 add_dependencies(test_classify_run ades)
 
 ades_add_test(test_default_model SOURCES test_default_model.cpp LIBS ades::harness LABELS slow)
+
+# Short drives compared with golden metrics.json files (ADES_REGENERATE_GOLDEN=1 rewrites them).
+ades_add_test(test_run_golden SOURCES test_run_golden.cpp LIBS ades::harness nlohmann_json::nlohmann_json)

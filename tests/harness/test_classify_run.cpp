@@ -185,15 +185,14 @@ TEST(ClassifyRun, RunReportsClassificationAndWritesConfusion) {
   opt.out_dir = freshDir("run").string();
   opt.max_frames = 150;
   opt.progress = false;
-  opt.sign_peer = false;
   opt.sign_model = model;
   opt.sign_model_path = barModel().string();
   const auto r = ades::harness::runScenario(sc, opt);
   const auto c = r.classification.totals(SignShape::kCircle);
   // Every properly detected circle is classified, as one of the two bar classes or unknown.
-  EXPECT_EQ(c.n, r.signs.frames(SignShape::kCircle).tp);
+  EXPECT_EQ(c.n, r.signs.at("ga").frames(SignShape::kCircle).tp);
   EXPECT_GT(c.n, 0);
-  EXPECT_EQ(c.system_gt, r.signs.frames(SignShape::kCircle).gt);
+  EXPECT_EQ(c.system_gt, r.signs.at("ga").frames(SignShape::kCircle).gt);
   // No triangle part in this model: detected triangles are counted and all wrong (unknown).
   const auto t = r.classification.totals(SignShape::kTriangle);
   EXPECT_EQ(t.n, t.unknown);

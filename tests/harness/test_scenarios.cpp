@@ -31,10 +31,8 @@ TEST_P(ScenarioRun, MeetsItsExpectations) {
   RunOptions opt;
   opt.write_outputs = false;
   opt.progress = false;
-  // The peer sign detector is a baseline, not a regression target; it runs (slowly on noisy
-  // night masks) only when the scenario expects something of it.
-  opt.sign_peer = std::any_of(sc.expectations.begin(), sc.expectations.end(),
-                              [](const auto& x) { return x.metric.rfind("signs_peer.", 0) == 0; });
+  // The scenario's own `methods` (or the default set) run: every expectation names one of
+  // them, or validateExpectations() above has thrown.
   // The committed default model classifies when a scenario expects classification figures.
   if (std::any_of(sc.expectations.begin(), sc.expectations.end(),
                   [](const auto& x) { return x.metric.rfind("classification.", 0) == 0; })) {

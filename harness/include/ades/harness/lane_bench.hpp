@@ -1,10 +1,12 @@
 #pragma once
 /// `ades bench lanes`: every lane method on the same frames of each scenario, scored by the
 /// thesis' (r, θ) matching, TuSimple and CULane, with its ms per frame: one table over the
-/// scenario library (issue 6).
+/// scenario library.
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "ades/harness/methods.hpp"
 
 namespace ades::harness {
 
@@ -12,6 +14,8 @@ struct LaneBenchOptions {
   std::vector<std::string> scenarios;  ///< scenario files; empty: every scenario of the library
   long max_frames = -1;                ///< per scenario; -1: its duration
   std::string out_dir = "out/lanes";   ///< lane_bench.{md,csv,json}
+  /// LaneMethod names, in registry order; default: every lane method.
+  std::vector<std::string> methods = allMethods().lanes;
   bool progress = true;
 };
 

@@ -79,9 +79,7 @@ struct MethodSelection {
   std::vector<std::string> signs;  ///< SignDetectorEntry names
   bool hasLane(const std::string& name) const;
   bool hasSign(const std::string& name) const;
-  bool operator==(const MethodSelection& o) const {
-    return lanes == o.lanes && signs == o.signs;
-  }
+  bool operator==(const MethodSelection& o) const { return lanes == o.lanes && signs == o.signs; }
   /// "mht_robust_hmm,mht,classical,ga": comma-separated, registry order.
   std::string str() const;
 };

@@ -1,8 +1,11 @@
 #pragma once
-/// The run loop: per frame, step SUMO, render, compute ground truth, detect, score.
-#include <functional>
+/// The run loop: per frame, step SUMO, render, compute ground truth, run the chosen methods,
+/// score them. The simulator and renderer work one frame ahead of the pipeline, on their own
+/// thread, so that rendering frame k+1 overlaps detecting and scoring frame k.
+#include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "ades/ground_truth/lane_scoring.hpp"
 #include "ades/ground_truth/sign_classification_scoring.hpp"
 #include "ades/ground_truth/sign_scoring.hpp"
+#include "ades/harness/methods.hpp"
 #include "ades/pipeline/sign_detection.hpp"
 #include "ades/pipeline/sign_model.hpp"
 #include "ades/pipeline/sign_peers.hpp"
@@ -19,19 +23,24 @@
 namespace ades::harness {
 
 struct RunOptions {
-  std::string out_dir;        ///< output folder; empty: out/<scenario name>
-  bool write_outputs = true;  ///< metrics.json and frames.csv (tests may score only)
-  bool write_video = false;   ///< video.mp4 with ground truth and detections drawn
-  long max_frames = -1;       ///< frames to score; -1: the scenario's duration
-  bool progress = true;       ///< progress lines on stderr
-  std::string png_dir;        ///< when set: frame, ID-mask and ground-truth PNGs go here
-  long png_every = 1;         ///< every Nth frame for png_dir
+  std::string out_dir;  ///< output folder; empty: out/<scenario name>
+  bool write_outputs =
+      true;  ///< metrics.json, frames.csv and the jsonl files (tests may score only)
+  bool write_video = false;  ///< video.mp4 with ground truth and detections drawn
+  long max_frames = -1;      ///< frames to score; -1: the scenario's duration
+  bool progress = true;      ///< progress lines on stderr
+  std::string png_dir;       ///< when set: frame, ID-mask and ground-truth PNGs go here
+  long png_every = 1;        ///< every Nth frame for png_dir
+  /// The methods to run; unset: the scenario's `methods`, else defaultMethods().
+  std::optional<MethodSelection> methods;
   pipeline::SignDetectorParams sign_params;  ///< the thesis' sign detector (seeded by the scenario)
   pipeline::PeerSignParams peer_params;      ///< the HoughCircles / approxPolyDP peer
-  bool sign_peer = true;                     ///< also run and score the peer
-  /// Chapter 5: classifies the thesis detector's signs and scores them; none: no classification.
+  /// Chapter 5: classifies the GA's signs and scores them; none: no classification.
   std::shared_ptr<const pipeline::SignClassificationModel> sign_model;
   std::string sign_model_path;  ///< reported in metrics.json classification.model
+  /// Render frame k+1 on a second thread while frame k is scored (same frames and metrics;
+  /// false runs everything on the calling thread, for comparison).
+  bool render_ahead = true;
 };
 
 /// One lane method's scores over a run: the thesis' (r, θ) matching, TuSimple and CULane.
@@ -60,37 +69,43 @@ struct StageTiming {
 
 struct RunResult {
   std::string scenario;
+  MethodSelection methods;   ///< what ran
   long frames = 0;           ///< frames scored
   long frames_planned = 0;   ///< frames the duration asks for
   bool ended_early = false;  ///< the ego left the network before the duration
-  ground_truth::LaneScoreTotals mht;
-  ground_truth::LaneScoreTotals classical;
-  /// Every lane method on the same frames (issue 6): "mht", "classical", "houghp", "udacity"
-  /// and "mht_hmm" (the MHT's lanes through the thesis' HMM tracker).
+  /// Per lane method that ran (LaneMethod::name).
   std::map<std::string, LaneMethodTotals> lane_methods;
-  LaneJitterTotals jitter_hmm;                    ///< the HMM tracker's lines
-  LaneJitterTotals jitter_none;                   ///< the MHT's lines with ids by association only
-  LaneJitterTotals jitter_hmm_adaptive;           ///< the HMM with the emission updated on the fly
-  long gt_boundaries = 0;                         ///< ground-truth boundaries over all frames
-  long signs_placed = 0;                          ///< signs in the world
-  long sign_views = 0;                            ///< (sign, frame) pairs in view
-  long sign_views_counted = 0;                    ///< of those, counted (large and visible enough)
-  ground_truth::SignScoreAccumulator signs;       ///< the thesis' detector
-  ground_truth::SignScoreAccumulator signs_peer;  ///< the peer (empty when not run)
-  ground_truth::ClassificationAccumulator classification;  ///< empty without a model
+  /// Per LaneMethod::jitter_key of the methods that ran ("none", "hmm", "hmm_adaptive").
+  std::map<std::string, LaneJitterTotals> jitter;
+  long gt_boundaries = 0;       ///< ground-truth boundaries over all frames
+  long signs_placed = 0;        ///< signs in the world
+  long sign_views = 0;          ///< (sign, frame) pairs in view
+  long sign_views_counted = 0;  ///< of those, counted (large and visible enough)
+  /// Per sign detector that ran (SignDetectorEntry::name: "ga", "peer").
+  std::map<std::string, ground_truth::SignScoreAccumulator> signs;
+  ground_truth::ClassificationAccumulator
+      classification;                         ///< the GA's signs; empty without a model
   std::string classification_model;           ///< model path and name; empty without a model
   std::map<std::string, StageTiming> timing;  ///< keys as in metrics.json timing_ms
-  double loop_fps = 0.0;                      ///< frames / time in the loop (all stages, no video)
-  std::string out_dir;                        ///< where outputs went (empty when none)
-  std::string metrics_json;                   ///< the metrics.json text
+  double loop_fps = 0.0;  ///< frames / wall time of the loop (every stage, render-ahead included)
+  std::string out_dir;    ///< where outputs went (empty when none)
+  std::string metrics_json;  ///< the metrics.json text
 };
+
+/// The methods a run of the scenario uses: `cli` when set, else the scenario's `methods`, else
+/// defaultMethods(). Throws sim::ScenarioError at an unknown name in the scenario file.
+MethodSelection resolveMethods(const sim::Scenario& scenario,
+                               const std::optional<MethodSelection>& cli = std::nullopt);
 
 /// Runs a scenario. Throws sim::NetworkBuildError, sim::SumoError, renderer::RenderError or
 /// std::runtime_error (output files); never leaves a partial metrics.json or frames.csv.
 RunResult runScenario(const sim::Scenario& scenario, const RunOptions& options = {});
 
-/// Checks before a run that every `expect` path of the scenario names a metrics.json number.
-/// Throws sim::ScenarioError at the offending key.
+/// Checks before a run that every `expect` path of the scenario names a metrics.json number of
+/// the methods that will run. Throws sim::ScenarioError at the offending key: an unknown
+/// metric, or one of a method that does not run.
+void validateExpectations(const sim::Scenario& scenario, const MethodSelection& methods);
+/// The same for the methods the scenario itself names (or the default set).
 void validateExpectations(const sim::Scenario& scenario);
 
 struct ExpectationResult {
@@ -104,7 +119,7 @@ std::vector<ExpectationResult> checkExpectations(const sim::Scenario& scenario,
                                                  const RunResult& result);
 void printExpectations(const std::vector<ExpectationResult>& results, std::ostream& os);
 
-/// The human summary table.
+/// The human summary table: one row per method that ran.
 void printSummary(const RunResult& r, std::ostream& os);
 
 }  // namespace ades::harness
