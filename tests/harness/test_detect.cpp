@@ -85,6 +85,29 @@ TEST(Detect, HelpExplainsInputsOutputsAndExitCodes) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
 
+TEST(Detect, UnknownMethodExits2NamingIt) {
+  const fs::path d = freshDir("methods_unknown");
+  ASSERT_TRUE(cv::imwrite((d / "a.png").string(), drawnSign({480, 320}, kCentre, kRadius)));
+  const Result r =
+      runCli("detect " + q(d / "a.png") + " --methods mht,no_such_method --out " + q(d / "out"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no_such_method"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(Detect, TwoLaneMethodsOrTwoSignDetectorsExit2) {
+  const fs::path d = freshDir("methods_two");
+  ASSERT_TRUE(cv::imwrite((d / "a.png").string(), drawnSign({480, 320}, kCentre, kRadius)));
+  for (const char* list : {"mht,classical", "ga,peer"}) {
+    const Result r =
+        runCli("detect " + q(d / "a.png") + " --methods " + list + " --out " + q(d / "out"));
+    EXPECT_EQ(r.code, 2) << list << ": " << r.output;
+    EXPECT_NE(r.output.find("one lane method and one sign detector"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(d / "out"));
+  }
+}
+
 TEST(Detect, MissingInputExits2) {
   const fs::path d = freshDir("missing");
   const Result r = runCli("detect " + q(d / "nothing_here") + " --out " + q(d / "out"));
@@ -515,6 +538,40 @@ TEST(DetectLanes, UdacityHandLabelsHold) {
   EXPECT_EQ(ev["frames_missing"], 0);
   EXPECT_GE(ev["tusimple"]["accuracy"].get<double>(), kUdacityAccuracyFloor) << ev.dump();
   EXPECT_GE(ev["culane"]["f1"].get<double>(), kUdacityF1Floor) << ev.dump();
+}
+
+// A lane method and a sign detector named together both run; the summary names them.
+TEST(DetectLanes, MethodsNameTheLaneMethodAndTheSignDetector) {
+  const fs::path d = freshDir("methods_mht_peer");
+  fs::create_directories(d / "in");
+  ASSERT_TRUE(
+      cv::imwrite((d / "in" / "sign.png").string(), drawnSign({480, 320}, kCentre, kRadius)));
+  ASSERT_TRUE(cv::imwrite((d / "in" / "road.png").string(), drawnRoad()));
+  const Result r = runCli("detect " + q(d / "in") + " --methods mht,peer -q --out " + q(d / "out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json sum = readJson(d / "out" / "summary.json");
+  EXPECT_EQ(sum["detector"], "peer");
+  EXPECT_EQ(sum["methods"], json::array({"mht", "peer"}));
+  EXPECT_EQ(sum["lanes"]["method"], "mht");
+  EXPECT_TRUE(sum["lanes"]["tracker"].is_null());  // an untracked method
+  const json signs = readJson(d / "out" / "signs.json");
+  ASSERT_EQ(signs.size(), 2u);
+  EXPECT_EQ(signs[1]["file"], "sign.png");
+  EXPECT_FALSE(signs[1]["signs"].empty()) << "the peer detector misses the drawn sign";
+  const std::vector<json> lines = readJsonLines(d / "out" / "lanes.tusimple.jsonl");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0]["raw_file"], "road.png");
+  EXPECT_GE(lines[0]["lanes"].size(), 2u) << lines[0].dump();  // the drawn boundaries
+
+  // Without a sign detector in the list the GA runs; without a lane method the shipped one.
+  const Result ga = runCli("detect " + q(d / "in") + " --methods mht -q --out " + q(d / "ga"));
+  ASSERT_EQ(ga.code, 0) << ga.output;
+  EXPECT_EQ(readJson(d / "ga" / "summary.json")["methods"], json::array({"mht", "ga"}));
+  const Result shipped =
+      runCli("detect " + q(d / "in") + " --methods peer -q --out " + q(d / "shipped"));
+  ASSERT_EQ(shipped.code, 0) << shipped.output;
+  EXPECT_EQ(readJson(d / "shipped" / "summary.json")["methods"],
+            json::array({"mht_robust_hmm", "peer"}));
 }
 
 }  // namespace
