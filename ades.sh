@@ -3,6 +3,7 @@
 #   ./ades.sh run [SCENARIO] [ades run options]   install, build, run a scenario (default straight_day)
 #   ./ades.sh test [ctest options]                 install, build, run the whole test suite
 #   ./ades.sh build                                install and build only
+#   ./ades.sh check-format                         clang-format check of the tracked C++ files
 # Environment: ADES_BUILD_DIR (default build), ADES_JOBS (default nproc),
 #              ADES_SKIP_SLOW=1 skips the tests labelled "scenario" (full scenario drives)
 #              and "slow" (the default model's retraining).
@@ -18,6 +19,7 @@ packages=(
   libopencv-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   sumo sumo-tools libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-format
 )
 
 install_missing() {
@@ -59,8 +61,19 @@ case "$cmd" in
   build)
     build
     ;;
+  check-format)
+    install_missing >&2
+    cd "$here"
+    # Every tracked C++ file, formatted as .clang-format says; the list of offenders on failure.
+    git ls-files -z '*.cpp' '*.hpp' '*.h' | xargs -0 clang-format --dry-run --Werror || {
+      echo "[ades.sh] formatting: the files above differ from .clang-format; fix with" \
+        "clang-format -i FILE" >&2
+      exit 1
+    }
+    echo "[ades.sh] formatting: ok" >&2
+    ;;
   *)
-    sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
     [ -z "$cmd" ] || [ "$cmd" = -h ] || [ "$cmd" = --help ] || exit 2
     ;;
 esac

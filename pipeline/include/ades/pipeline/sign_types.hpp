@@ -16,8 +16,8 @@ struct SignDetection {
   double fitness = 0.0;         ///< GA fitness of the best chromosome (4.1.2); 0 for peers
   double symmetry_score = 0.0;  ///< radial symmetry score, of 36 (circle) or 27 (triangle)
   int track_id = -1;            ///< stable while the sign is tracked, -1 when none
-  cv::Mat crop;  ///< 64x64 CV_8UC1 interior (0 black, 255 white), 4.1.6; empty if it failed
-  int class_id = -1;         ///< catalog id from classification (Chapter 5); -1: unknown / none
+  cv::Mat crop;       ///< 64x64 CV_8UC1 interior (0 black, 255 white), 4.1.6; empty if it failed
+  int class_id = -1;  ///< catalog id from classification (Chapter 5); -1: unknown / none
   float class_score = 0.0f;  ///< the classifier's best score (see SignClassifier::scores)
 };
 
