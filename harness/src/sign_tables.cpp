@@ -1,25 +1,25 @@
 #include "ades/harness/sign_tables.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ades/ground_truth/sign_ground_truth.hpp"
+#include "ades/harness/methods.hpp"
 #include "ades/harness/scenario_world.hpp"
 #include "ades/pipeline/sign_detection.hpp"
 #include "ades/pipeline/sign_peers.hpp"
 #include "ades/sim/environment.hpp"
 #include "atomic_write.hpp"
+#include "progress.hpp"
 #include "report_format.hpp"
+#include "timing.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,8 +47,6 @@ void SignVariantResult::add(const SignVariantResult& o) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 nlohmann::json resultJson(const SignVariantResult& r) {
   auto shape = [](const ground_truth::SignShapeTotals& t, const ground_truth::SignTrackTotals& tr) {
     return nlohmann::json{{"gt", t.gt},
@@ -70,12 +68,43 @@ nlohmann::json resultJson(const SignVariantResult& r) {
           {"triangle", shape(r.triangle, r.triangle_tracks)}};
 }
 
+// A registry detector with the study's parameters; the seed is the scenario's.
+SignVariant registryVariant(const std::string& name, const std::string& detector,
+                            SignDetectorConfig config) {
+  const SignDetectorEntry* entry = findSignDetector(detector);
+  if (!entry) throw std::logic_error("no sign detector '" + detector + "' in the registry");
+  return {name, [entry, config](std::uint64_t seed) {
+            SignDetectorConfig c = config;
+            c.seed = seed;
+            return entry->make(c);
+          }};
+}
+
 SignVariant gaVariant(const std::string& name, const pipeline::SignDetectorParams& p) {
-  return {name, [p](std::uint64_t seed) { return pipeline::makeGaSignDetector(p, seed); }};
+  SignDetectorConfig c;
+  c.ga = p;
+  return registryVariant(name, "ga", c);
 }
 
 SignVariant peerVariant(const std::string& name, const pipeline::PeerSignParams& p) {
-  return {name, [p](std::uint64_t) { return pipeline::makePeerSignDetector(p); }};
+  SignDetectorConfig c;
+  c.peer = p;
+  return registryVariant(name, "peer", c);
+}
+
+// The studies compare the GA's settings with the peer: a list may name those two only; `what`
+// names the study in the message.
+void checkDetectors(const std::vector<std::string>& names, const std::string& what) {
+  if (names.empty()) throw InputError("--methods: " + what + " needs a sign detector (ga, peer)");
+  for (const auto& n : names) {
+    if (n != "ga" && n != "peer")
+      throw InputError("--methods: " + what + " runs the sign detectors ga and peer; got '" + n +
+                       "'");
+  }
+}
+
+bool has(const std::vector<std::string>& names, const char* name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 }  // namespace
@@ -96,10 +125,12 @@ std::vector<SignVariantResult> runSignStudy(const sim::Scenario& sc,
     out[i].name = variants[i].name;
     out[i].ms.reserve(planned);
   }
-  const bool tty = isatty(STDERR_FILENO);
-  int last_decile = -1;
+  Progress progress(opt.progress, "ades", "frames per s");
+  const std::string label = sc.name + ": frame";
+  const std::string count = std::to_string(variants.size()) + " detectors";
   cv::Mat frame, ids;
-  for (long k = 0; k < planned; ++k) {
+  long k = 0;
+  for (; k < planned; ++k) {
     if (!world.advanceTo(k)) break;
     world.renderColour(frame);
     world.renderIds(ids);
@@ -108,26 +139,15 @@ std::vector<SignVariantResult> runSignStudy(const sim::Scenario& sc,
     for (size_t i = 0; i < variants.size(); ++i) {
       const auto t = Clock::now();
       const pipeline::SignResult r = detectors[i]->detect(frame);
-      out[i].ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+      out[i].ms.push_back(msSince(t));
       acc[i].add(gt, r.signs, ground_truth::scoreSigns(gt, r.signs));
       out[i].l_mean_sum += r.l_mean;
       out[i].alpha_sum += r.alpha;
       ++out[i].frames;
     }
-    if (opt.progress) {
-      const int pct = static_cast<int>(100 * (k + 1) / std::max(1L, planned));
-      if (tty) {
-        std::fprintf(stderr, "\r[ades] %s: frame %ld/%ld (%3d%%), %zu detectors", sc.name.c_str(),
-                     k + 1, planned, pct, variants.size());
-      } else if (pct / 10 != last_decile) {
-        last_decile = pct / 10;
-        std::fprintf(stderr, "[ades] %s: frame %ld/%ld (%d%%)\n", sc.name.c_str(), k + 1, planned,
-                     pct);
-      }
-      std::fflush(stderr);
-    }
+    progress.update(label, k + 1, planned, false, count);
   }
-  if (opt.progress && tty) std::fputc('\n', stderr);
+  progress.update(label, k, planned, true, count);
   for (size_t i = 0; i < variants.size(); ++i) {
     out[i].circle = acc[i].frames(pipeline::SignShape::kCircle);
     out[i].triangle = acc[i].frames(pipeline::SignShape::kTriangle);
@@ -174,17 +194,21 @@ struct TableText {
   std::string md, csv;
 };
 
+// peer: the peer's totals, or null for a table without the peer column.
 TableText formatTable(const char* title, const ThesisColumn (&cols)[4],
                       const std::vector<const SignVariantResult*>& ours,
-                      const SignVariantResult& peer, bool circle) {
+                      const SignVariantResult* peer_result, bool circle) {
   auto shape = [&](const SignVariantResult& r) -> const ground_truth::SignShapeTotals& {
     return circle ? r.circle : r.triangle;
   };
+  // Without the peer its cells are computed on empty totals and dropped.
+  const SignVariantResult none;
+  const SignVariantResult& peer = peer_result ? *peer_result : none;
   std::vector<std::vector<std::string>> rows;
   auto row = [&](std::string label, auto cell, std::string peer_cell) {
     std::vector<std::string> r{std::move(label)};
     for (int i = 0; i < 4; ++i) r.push_back(cell(i));
-    r.push_back(std::move(peer_cell));
+    if (peer_result) r.push_back(std::move(peer_cell));
     rows.push_back(r);
   };
   row(
@@ -226,8 +250,9 @@ TableText formatTable(const char* title, const ThesisColumn (&cols)[4],
 
   TableText t;
   std::ostringstream md, csv;
-  md << "### " << title << "\n\n| | 1 | 2 | 3 | 4 | peer |\n|---|---|---|---|---|---|\n";
-  csv << "row,col1,col2,col3,col4,peer\n";
+  md << "### " << title << "\n\n| | 1 | 2 | 3 | 4 |" << (peer_result ? " peer |" : "")
+     << "\n|---|---|---|---|---|" << (peer_result ? "---|" : "") << "\n";
+  csv << "row,col1,col2,col3,col4" << (peer_result ? ",peer" : "") << "\n";
   for (const auto& r : rows) {
     md << "|";
     for (const auto& c : r) md << " " << c << " |";
@@ -243,6 +268,10 @@ TableText formatTable(const char* title, const ThesisColumn (&cols)[4],
 }  // namespace
 
 void runChapter4Tables(const Chapter4TableOptions& opt, std::ostream& os) {
+  checkDetectors(opt.detectors, "chapter 4");
+  if (!has(opt.detectors, "ga"))
+    throw InputError("--methods: Tables 4.1 and 4.2 are the GA's parameter columns; add ga");
+  const bool with_peer = has(opt.detectors, "peer");
   // Seven GA configurations cover both tables' columns (column 1 is shared), plus the peer.
   std::vector<SignVariant> variants;
   for (const auto& c : kTable41) variants.push_back(gaVariant("", columnParams(c, true)));
@@ -250,9 +279,11 @@ void runChapter4Tables(const Chapter4TableOptions& opt, std::ostream& os) {
   const char* names[] = {"4.1/4.2 col 1", "4.1 col 2", "4.1 col 3", "4.1 col 4",
                          "4.2 col 2",     "4.2 col 3", "4.2 col 4"};
   for (size_t i = 0; i < variants.size(); ++i) variants[i].name = names[i];
-  pipeline::PeerSignParams peer;
-  peer.extract = false;
-  variants.push_back(peerVariant("peer", peer));
+  if (with_peer) {
+    pipeline::PeerSignParams peer;
+    peer.extract = false;
+    variants.push_back(peerVariant("peer", peer));
+  }
 
   std::vector<SignVariantResult> total(variants.size());
   for (size_t i = 0; i < variants.size(); ++i) total[i].name = variants[i].name;
@@ -270,12 +301,13 @@ void runChapter4Tables(const Chapter4TableOptions& opt, std::ostream& os) {
   for (const auto& n : names_run) set += (set.empty() ? "" : ", ") + n;
   const std::string scope = " (measured on " + set + ", " + std::to_string(total[0].frames) +
                             " frames; ms on one core, detection without extraction)";
+  const SignVariantResult* peer = with_peer ? &total[7] : nullptr;
   const TableText t41 =
       formatTable(("Table 4.1. Detection rate of circular signs" + scope).c_str(), kTable41,
-                  {&total[0], &total[1], &total[2], &total[3]}, total[7], true);
+                  {&total[0], &total[1], &total[2], &total[3]}, peer, true);
   const TableText t42 =
       formatTable(("Table 4.2. Detection rate of triangular signs" + scope).c_str(), kTable42,
-                  {&total[0], &total[4], &total[5], &total[6]}, total[7], false);
+                  {&total[0], &total[4], &total[5], &total[6]}, peer, false);
 
   fs::create_directories(opt.out_dir);
   const fs::path dir(opt.out_dir);
@@ -293,9 +325,16 @@ void runChapter4Tables(const Chapter4TableOptions& opt, std::ostream& os) {
 
 namespace {
 
+// One line of the chart: a value per preset.
+struct ChartSeries {
+  std::string name;
+  std::vector<double> values;
+  cv::Scalar colour;
+};
+
 // A line chart of TPR per preset: one polyline per series, presets along x.
 cv::Mat drawSweepChart(const std::vector<std::string>& presets,
-                       const std::vector<std::pair<std::string, std::vector<double>>>& series) {
+                       const std::vector<ChartSeries>& series) {
   const int w = 760, h = 420, left = 60, right = 190, top = 40, bottom = 60;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const int pw = w - left - right, ph = h - top - bottom;
@@ -314,14 +353,12 @@ cv::Mat drawSweepChart(const std::vector<std::string>& presets,
                 {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, "circle true-positive rate per lighting preset (dashed: fixed alpha, beta)",
               {left, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  const cv::Scalar colours[] = {
-      {200, 60, 0}, {200, 60, 0}, {0, 150, 0}, {0, 80, 220}, {0, 80, 220}};
   for (size_t s = 0; s < series.size(); ++s) {
-    const cv::Scalar c = colours[s % 5];
-    const bool dashed = series[s].first.find("fixed") != std::string::npos;
+    const cv::Scalar c = series[s].colour;
+    const bool dashed = series[s].name.find("fixed") != std::string::npos;
     cv::Point prev(-1, -1);
     for (size_t i = 0; i < presets.size(); ++i) {
-      const double v = series[s].second[i];
+      const double v = series[s].values[i];
       if (!std::isfinite(v)) {
         prev = {-1, -1};
         continue;
@@ -343,42 +380,64 @@ cv::Mat drawSweepChart(const std::vector<std::string>& presets,
     for (int x = w - right + 10; x < w - right + 30; x += dashed ? 6 : 20)
       cv::line(img, {x, ly}, {std::min(x + (dashed ? 3 : 20), w - right + 30), ly}, c, 2,
                cv::LINE_AA);
-    cv::putText(img, series[s].first, {w - right + 36, ly + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
+    cv::putText(img, series[s].name, {w - right + 36, ly + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
                 {0, 0, 0}, 1, cv::LINE_AA);
   }
   return img;
 }
 
+// A variant of the sweep with its chart colour: one per detector family (the GA's dynamic and
+// fixed share one, its bad-light has its own), so a line keeps its colour whichever run.
+struct SweepVariant {
+  SignVariant variant;
+  cv::Scalar colour;
+};
+
+// The GA with dynamic (Eq. 4.3), fixed and bad-light alpha, beta; the peer with dynamic and
+// fixed; of the detectors named.
+std::vector<SweepVariant> sweepVariants(const std::vector<std::string>& detectors) {
+  std::vector<SweepVariant> out;
+  if (has(detectors, "ga")) {
+    pipeline::SignDetectorParams ga_dyn, ga_fix, ga_bad;
+    ga_dyn.extract = ga_fix.extract = ga_bad.extract = false;
+    ga_fix.binarization.dynamic = false;
+    ga_bad.binarization = pipeline::badLightBinarization();
+    out.push_back({gaVariant("ga dynamic", ga_dyn), {200, 60, 0}});
+    out.push_back({gaVariant("ga fixed", ga_fix), {200, 60, 0}});
+    out.push_back({gaVariant("ga bad-light", ga_bad), {0, 150, 0}});
+  }
+  if (has(detectors, "peer")) {
+    pipeline::PeerSignParams peer_dyn, peer_fix;
+    peer_dyn.extract = peer_fix.extract = false;
+    peer_fix.binarization.dynamic = false;
+    out.push_back({peerVariant("peer dynamic", peer_dyn), {0, 80, 220}});
+    out.push_back({peerVariant("peer fixed", peer_fix), {0, 80, 220}});
+  }
+  return out;
+}
+
 }  // namespace
 
 void runLightingSweep(const LightingSweepOptions& opt, std::ostream& os) {
+  checkDetectors(opt.detectors, "the lighting sweep");
   const sim::Scenario base = sim::loadScenario(opt.scenario);
   const std::vector<std::string> presets =
       opt.presets.empty() ? sim::lightingPresetNames() : opt.presets;
   for (const auto& p : presets) sim::lightingPreset(p);  // unknown names fail before any run
 
-  pipeline::SignDetectorParams ga_dyn, ga_fix, ga_bad;
-  ga_dyn.extract = ga_fix.extract = ga_bad.extract = false;
-  ga_fix.binarization.dynamic = false;
-  ga_bad.binarization = pipeline::badLightBinarization();
-  pipeline::PeerSignParams peer_dyn, peer_fix;
-  peer_dyn.extract = peer_fix.extract = false;
-  peer_fix.binarization.dynamic = false;
-  const std::vector<SignVariant> variants = {
-      gaVariant("ga dynamic", ga_dyn), gaVariant("ga fixed", ga_fix),
-      gaVariant("ga bad-light", ga_bad), peerVariant("peer dynamic", peer_dyn),
-      peerVariant("peer fixed", peer_fix)};
+  const std::vector<SweepVariant> sweep = sweepVariants(opt.detectors);
+  std::vector<SignVariant> variants;
+  // The chart shows circles, one line per detector (triangles are in the CSV and JSON).
+  std::vector<ChartSeries> chart;
+  for (const auto& v : sweep) {
+    variants.push_back(v.variant);
+    chart.push_back({v.variant.name + " circle", {}, v.colour});
+  }
 
   nlohmann::json j = {{"scenario", base.name}, {"presets", nlohmann::json::array()}};
   std::ostringstream csv;
   csv << "preset,detector,frames,l_mean,alpha,circle_gt,circle_tp,circle_tpr,triangle_gt,"
          "triangle_tp,triangle_tpr,fp_per_frame\n";
-  std::vector<std::pair<std::string, std::vector<double>>> series;
-  for (const auto& v : variants) {
-    series.push_back({v.name + " circle", {}});
-    series.push_back({v.name + " triangle", {}});
-  }
-  std::vector<std::pair<std::string, std::vector<double>>> chart;
   os << std::left << std::setw(10) << "preset" << std::setw(14) << "detector" << std::right
      << std::setw(8) << "Lmean" << std::setw(8) << "alpha" << std::setw(10) << "circle"
      << std::setw(10) << "triangle" << std::setw(10) << "fp/frame"
@@ -407,14 +466,10 @@ void runLightingSweep(const LightingSweepOptions& opt, std::ostream& os) {
       nlohmann::json dj = resultJson(r[i]);
       dj["fp_per_frame"] = num(fpf);
       pj["detectors"].push_back(dj);
-      series[2 * i].second.push_back(r[i].circle.tpr());
-      series[2 * i + 1].second.push_back(r[i].triangle.tpr());
+      chart[i].values.push_back(r[i].circle.tpr());
     }
     j["presets"].push_back(pj);
   }
-  // The chart shows circles, one line per detector (triangles are in the CSV and JSON).
-  chart.clear();
-  for (size_t i = 0; i < variants.size(); ++i) chart.push_back(series[2 * i]);
 
   fs::create_directories(opt.out_dir);
   const fs::path dir(opt.out_dir);

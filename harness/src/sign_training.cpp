@@ -2,16 +2,13 @@
 // model specs, training and held-out evaluation (`ades train`).
 #include "ades/harness/sign_training.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -26,7 +23,9 @@
 #include "ades/pipeline/sign_detection.hpp"
 #include "ades/sim/sign_catalog.hpp"
 #include "atomic_write.hpp"
+#include "progress.hpp"
 #include "report_format.hpp"
+#include "timing.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,7 +33,6 @@ namespace ades::harness {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using pipeline::SignShape;
 
 constexpr int kCropPx = 64;               ///< px, SignDetection::crop side
@@ -88,6 +86,12 @@ std::size_t below(std::mt19937_64& g, std::size_t n) {
 template <typename T>
 void shuffle(std::vector<T>& v, std::mt19937_64& g) {
   for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[below(g, i)]);
+}
+
+// A step without a count to show ("reading the dataset", "training ..."): one line, tagged
+// like the progress lines.
+void status(bool on, const std::string& text) {
+  if (on) std::cerr << "[ades] " << text << "\n";
 }
 
 const char* splitName(bool held_out) {
@@ -157,147 +161,183 @@ std::vector<int> classPlan(std::size_t slots, std::uint32_t seed, bool held_out)
   return plan;
 }
 
-struct Progress {
-  bool on = false;
-  bool tty = false;
-  int last_decile = -1;
-};
-
-}  // namespace
-
-SignDataset renderSignDataset(const SignDatasetOptions& opt) {
-  if (opt.scenes < 0 || opt.test_scenes < 0) throw InputError("scenes: must not be negative");
-  if (opt.frame_step < 1) throw InputError("frame_step: must be at least 1");
-  if (!(opt.sign_spacing_m > 0)) throw InputError("sign_spacing_m: must be positive");
-  const std::vector<std::string> lighting =
-      opt.lighting.empty() ? std::vector<std::string>{"day", "sunny", "overcast"} : opt.lighting;
+// The lighting presets cycled over the scenes, by name; unknown names are bad input.
+std::vector<sim::Lighting> lightingPresets(const std::vector<std::string>& names) {
   std::vector<sim::Lighting> presets;
-  for (const auto& name : lighting) {
+  for (const auto& name : names) {
     try {
       presets.push_back(sim::lightingPreset(name));
     } catch (const std::invalid_argument& e) {
       throw InputError(std::string("lighting: ") + e.what());
     }
   }
+  return presets;
+}
 
-  sim::Scenario base = sim::loadScenario(opt.base_scenario);
-  base.signs.clear();
-  base.scatter.enabled = false;
+// What every scene shares: the base scenario without its signs, the frames each drives and the
+// sign slots along the route.
+struct DatasetPlan {
+  sim::Scenario base;
+  long planned = 0;  ///< frames per scene
+  std::vector<Slot> slots;
+  std::vector<std::string> lighting;  ///< preset names, cycled over the scenes
+  std::vector<sim::Lighting> presets;
+  std::vector<int> train_classes, held_out_classes;  ///< per slot of every scene of the split
+};
+
+DatasetPlan planDataset(const SignDatasetOptions& opt) {
+  if (opt.scenes < 0 || opt.test_scenes < 0) throw InputError("scenes: must not be negative");
+  if (opt.frame_step < 1) throw InputError("frame_step: must be at least 1");
+  if (!(opt.sign_spacing_m > 0)) throw InputError("sign_spacing_m: must be positive");
+  DatasetPlan p;
+  p.lighting =
+      opt.lighting.empty() ? std::vector<std::string>{"day", "sunny", "overcast"} : opt.lighting;
+  p.presets = lightingPresets(p.lighting);
+
+  p.base = sim::loadScenario(opt.base_scenario);
+  p.base.signs.clear();
+  p.base.scatter.enabled = false;
   const double dt = 1.0 / pipeline::kFrameRateHz;
-  long planned = static_cast<long>(std::floor(base.duration_s / dt + 1e-9));
-  if (opt.max_frames_per_scene >= 0) planned = std::min(planned, opt.max_frames_per_scene);
+  p.planned = static_cast<long>(std::floor(p.base.duration_s / dt + 1e-9));
+  if (opt.max_frames_per_scene >= 0) p.planned = std::min(p.planned, opt.max_frames_per_scene);
 
   // The route's geometry, from a probe world without traffic (same network for every scene).
-  std::vector<Slot> slots;
   {
-    sim::Scenario probe = base;
+    sim::Scenario probe = p.base;
     probe.traffic.vehicles_per_km = 0;
     ScenarioWorld world(probe);
-    const double drive_m =
-        base.ego.max_speed_mps * planned * dt + 5.0;  // a sign just ahead at the end still shows
-    slots = routeSlots(base, world.network(), opt.sign_spacing_m, drive_m);
+    const double drive_m = p.base.ego.max_speed_mps * p.planned * dt +
+                           5.0;  // a sign just ahead at the end still shows
+    p.slots = routeSlots(p.base, world.network(), opt.sign_spacing_m, drive_m);
   }
-  if (slots.empty())
+  if (p.slots.empty())
     throw InputError(opt.base_scenario + ": ego.route: no room for signs along the drive");
+  p.train_classes = classPlan(p.slots.size() * opt.scenes, opt.seed, false);
+  p.held_out_classes = classPlan(p.slots.size() * opt.test_scenes, opt.seed, true);
+  return p;
+}
 
-  const std::vector<int> train_plan = classPlan(slots.size() * opt.scenes, opt.seed, false);
-  const std::vector<int> test_plan = classPlan(slots.size() * opt.test_scenes, opt.seed, true);
+// One scene of a split: its seed, lighting, traffic and the signs of its slots, each with its
+// random size, fade, tilt, yaw and side.
+sim::Scenario sceneScenario(const DatasetPlan& p, const SignDatasetOptions& opt, bool held_out,
+                            int local, const std::map<int, std::string>& keys) {
+  sim::Scenario sc = p.base;
+  sc.seed = sceneSeed(opt.seed, held_out, local);
+  const std::size_t li = static_cast<std::size_t>(local) % p.presets.size();
+  sc.lighting = p.presets[li];
+  // Traffic changes every full cycle of the presets, so lighting and traffic combine freely.
+  sc.traffic.vehicles_per_km =
+      kTraffic[(static_cast<std::size_t>(local) / p.presets.size()) % kTraffic.size()];
+  sc.name = p.base.name + (held_out ? "_test" : "_train") + std::to_string(local);
+  const std::vector<int>& plan = held_out ? p.held_out_classes : p.train_classes;
+  std::mt19937_64 g(derive(sc.seed, kSignDraws, 0));
+  for (std::size_t j = 0; j < p.slots.size(); ++j) {
+    sim::SignPlacement s;
+    s.class_key = keys.at(plan[local * p.slots.size() + j]);
+    s.edge_id = p.slots[j].edge_id;
+    s.pos_m = p.slots[j].pos_m;
+    // Every draw is made for every sign, in one order, so the draws do not shift.
+    s.left_side = uniform(g, 0.0, 1.0) < kLeftShare;
+    s.face_size_m = kFaceSizes_m[below(g, kFaceSizes_m.size())];
+    s.fade = uniform(g, 0.0, 0.4);
+    s.tilt_deg = uniform(g, -8.0, 8.0);
+    s.yaw_deg = uniform(g, -15.0, 15.0);
+    s.lateral_offset_m = uniform(g, 0.3, 1.5);
+    s.mount_height_m = uniform(g, 1.8, 2.6);
+    sc.signs.push_back(s);
+  }
+  return sc;
+}
+
+// Where a scene's samples come from and go.
+struct SceneContext {
+  int scene = 0;  ///< index over both splits
+  bool held_out = false;
+  std::string lighting;
+};
+
+// The detections of one kept frame matched to a target face, as samples; the frame's counted
+// target views.
+void collectSamples(const ScenarioWorld& world, const cv::Mat& ids, const pipeline::SignResult& r,
+                    const SceneContext& ctx, long frame, SignDataset& d) {
+  const auto gt = ground_truth::computeSignGroundTruth(world.signs(), world.camera(), ids);
+  for (const auto& g : gt) {
+    if (!g.counted) continue;
+    const auto shape = ground_truth::targetShape(g.class_id);
+    if (!shape) continue;
+    ++d.target_views[*shape];
+    if (ctx.held_out) ++d.held_out_target_views[*shape];
+  }
+  const ground_truth::SignFrameScore score = ground_truth::scoreSigns(gt, r.signs);
+  for (size_t i = 0; i < r.signs.size(); ++i) {
+    if (score.outcomes[i] != ground_truth::DetectionOutcome::kTruePositive) continue;
+    const pipeline::SignDetection& det = r.signs[i];
+    if (det.crop.empty()) continue;
+    const ground_truth::SignGt& m = gt[static_cast<size_t>(score.matched_gt[i])];
+    SignSample s;
+    s.crop = det.crop.clone();
+    s.class_id = m.class_id;
+    s.shape = det.shape;
+    s.scene = ctx.scene;
+    s.frame = frame;
+    s.distance_m = m.distance_m;
+    s.visible_fraction = m.visible_fraction;
+    s.held_out = ctx.held_out;
+    s.lighting = ctx.lighting;
+    d.samples.push_back(std::move(s));
+  }
+}
+
+// Drives one scene: the detector sees every frame (it tracks), every frame_step-th frame's
+// matched crops are kept. ms: detection + extraction per frame.
+void renderScene(const sim::Scenario& sc, long planned, int frame_step, const SceneContext& ctx,
+                 Progress& progress, const std::string& label, SignDataset& d,
+                 std::vector<double>& ms) {
+  ScenarioWorld world(sc);
+  // The thesis' detector with extraction, seeded like the harness seeds it from the scene.
+  const auto detector = pipeline::makeGaSignDetector(pipeline::SignDetectorParams{}, sc.seed);
+  cv::Mat frame, ids;
+  long k = 0;
+  for (; k < planned; ++k) {
+    if (!world.advanceTo(k)) break;
+    world.renderColour(frame);
+    world.applyEffects(frame);
+    const auto t = Clock::now();
+    const pipeline::SignResult r = detector->detect(frame);
+    ms.push_back(msSince(t));
+    if (k % frame_step == 0) {
+      world.renderIds(ids);
+      collectSamples(world, ids, r, ctx, k, d);
+    }
+    progress.update(label, k + 1, planned, false, std::to_string(d.samples.size()) + " samples");
+  }
+  progress.update(label, k, planned, true, std::to_string(d.samples.size()) + " samples");
+}
+
+}  // namespace
+
+SignDataset renderSignDataset(const SignDatasetOptions& opt) {
+  const DatasetPlan plan = planDataset(opt);
   const std::map<int, std::string> keys = catalogKeys();
-
   SignDataset d;
   for (SignShape s : {SignShape::kCircle, SignShape::kTriangle})
     d.target_views[s] = d.held_out_target_views[s] = 0;
   std::vector<double> ms;
-  Progress pr{opt.progress, opt.progress && isatty(STDERR_FILENO) != 0};
+  Progress progress(opt.progress, "ades", "frames per s");
   const int total_scenes = opt.scenes + opt.test_scenes;
-  cv::Mat frame, ids;
   for (int scene = 0; scene < total_scenes; ++scene) {
-    const bool held_out = scene >= opt.scenes;
-    const int local = held_out ? scene - opt.scenes : scene;  // index within its split
-    sim::Scenario sc = base;
-    sc.seed = sceneSeed(opt.seed, held_out, local);
-    const std::size_t li = static_cast<std::size_t>(local) % presets.size();
-    sc.lighting = presets[li];
-    // Traffic changes every full cycle of the presets, so lighting and traffic combine freely.
-    sc.traffic.vehicles_per_km =
-        kTraffic[(static_cast<std::size_t>(local) / presets.size()) % kTraffic.size()];
-    sc.name = base.name + (held_out ? "_test" : "_train") + std::to_string(local);
-    const std::vector<int>& plan = held_out ? test_plan : train_plan;
-    std::mt19937_64 g(derive(sc.seed, kSignDraws, 0));
-    for (std::size_t j = 0; j < slots.size(); ++j) {
-      sim::SignPlacement p;
-      p.class_key = keys.at(plan[local * slots.size() + j]);
-      p.edge_id = slots[j].edge_id;
-      p.pos_m = slots[j].pos_m;
-      // Every draw is made for every sign, in one order, so the draws do not shift.
-      p.left_side = uniform(g, 0.0, 1.0) < kLeftShare;
-      p.face_size_m = kFaceSizes_m[below(g, kFaceSizes_m.size())];
-      p.fade = uniform(g, 0.0, 0.4);
-      p.tilt_deg = uniform(g, -8.0, 8.0);
-      p.yaw_deg = uniform(g, -15.0, 15.0);
-      p.lateral_offset_m = uniform(g, 0.3, 1.5);
-      p.mount_height_m = uniform(g, 1.8, 2.6);
-      sc.signs.push_back(p);
-    }
-
-    ScenarioWorld world(sc);
-    // The thesis' detector with extraction, seeded like the harness seeds it from the scene.
-    const auto detector = pipeline::makeGaSignDetector(pipeline::SignDetectorParams{}, sc.seed);
-    pr.last_decile = -1;
-    for (long k = 0; k < planned; ++k) {
-      if (!world.advanceTo(k)) break;
-      world.renderColour(frame);
-      world.applyEffects(frame);
-      const auto t = Clock::now();
-      const pipeline::SignResult r = detector->detect(frame);  // every frame: it tracks
-      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-      if (k % opt.frame_step == 0) {
-        world.renderIds(ids);
-        const auto gt = ground_truth::computeSignGroundTruth(world.signs(), world.camera(), ids);
-        for (const auto& g_ : gt) {
-          if (!g_.counted) continue;
-          const auto shape = ground_truth::targetShape(g_.class_id);
-          if (!shape) continue;
-          ++d.target_views[*shape];
-          if (held_out) ++d.held_out_target_views[*shape];
-        }
-        const ground_truth::SignFrameScore score = ground_truth::scoreSigns(gt, r.signs);
-        for (size_t i = 0; i < r.signs.size(); ++i) {
-          if (score.outcomes[i] != ground_truth::DetectionOutcome::kTruePositive) continue;
-          const pipeline::SignDetection& det = r.signs[i];
-          if (det.crop.empty()) continue;
-          const ground_truth::SignGt& m = gt[static_cast<size_t>(score.matched_gt[i])];
-          SignSample s;
-          s.crop = det.crop.clone();
-          s.class_id = m.class_id;
-          s.shape = det.shape;
-          s.scene = scene;
-          s.frame = k;
-          s.distance_m = m.distance_m;
-          s.visible_fraction = m.visible_fraction;
-          s.held_out = held_out;
-          s.lighting = lighting[li];
-          d.samples.push_back(std::move(s));
-        }
-      }
-      if (pr.on) {
-        const int pct = static_cast<int>(100 * (k + 1) / std::max(1L, planned));
-        if (pr.tty) {
-          std::fprintf(stderr,
-                       "\r[ades] dataset: scene %d/%d (%s, %s): frame %ld/%ld, %zu samples ",
-                       scene + 1, total_scenes, splitName(held_out), lighting[li].c_str(), k + 1,
-                       planned, d.samples.size());
-        } else if (pct / 10 != pr.last_decile) {
-          pr.last_decile = pct / 10;
-          std::fprintf(stderr, "[ades] dataset: scene %d/%d (%s, %s): frame %ld/%ld, %zu samples\n",
-                       scene + 1, total_scenes, splitName(held_out), lighting[li].c_str(), k + 1,
-                       planned, d.samples.size());
-        }
-        std::fflush(stderr);
-      }
-    }
+    SceneContext ctx;
+    ctx.scene = scene;
+    ctx.held_out = scene >= opt.scenes;
+    const int local = ctx.held_out ? scene - opt.scenes : scene;  // index within its split
+    ctx.lighting = plan.lighting[static_cast<std::size_t>(local) % plan.presets.size()];
+    const sim::Scenario sc = sceneScenario(plan, opt, ctx.held_out, local, keys);
+    const std::string label = "dataset: scene " + std::to_string(scene + 1) + "/" +
+                              std::to_string(total_scenes) + " (" + splitName(ctx.held_out) + ", " +
+                              ctx.lighting + "): frame";
+    progress.restart();
+    renderScene(sc, plan.planned, opt.frame_step, ctx, progress, label, d, ms);
   }
-  if (pr.on && pr.tty) std::fputc('\n', stderr);
   d.detect_ms_median = median(ms);
   return d;
 }
@@ -660,8 +700,9 @@ pipeline::SignClassificationModel trainModel(const SignDataset& d, const ModelSp
       std::vector<int> distinct = ids;
       std::sort(distinct.begin(), distinct.end());
       distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-      std::fprintf(stderr, "[ades] training %s %s (%zu samples, %zu classes)...\n",
-                   spec.name().c_str(), pipeline::toString(s), crops.size(), distinct.size());
+      status(true, "training " + spec.name() + " " + pipeline::toString(s) + " (" +
+                       std::to_string(crops.size()) + " samples, " +
+                       std::to_string(distinct.size()) + " classes)...");
     }
     const pipeline::TrainingReport r =
         model.train(s, crops, ids, keys, spec.features, spec.classifier);
@@ -669,9 +710,10 @@ pipeline::SignClassificationModel trainModel(const SignDataset& d, const ModelSp
          << " without features), " << model.part(s).class_ids.size() << " classes, " << r.epochs
          << " epochs, training error " << r.train_error << ", misclassified "
          << fixed(100 * r.train_misclassified, 2) << " %, " << fixed(r.seconds, 1) << " s";
-    if (progress)
-      std::fprintf(stderr, "[ades]   done in %.1f s: training error %g, misclassified %.2f %%\n",
-                   r.seconds, r.train_error, 100 * r.train_misclassified);
+    std::ostringstream error;
+    error << r.train_error;
+    status(progress, "  done in " + fixed(r.seconds, 1) + " s: training error " + error.str() +
+                         ", misclassified " + fixed(100 * r.train_misclassified, 2) + " %");
   }
   model.note() = note.str();
   return model;
@@ -685,7 +727,7 @@ SignEvaluation evaluateModel(const pipeline::SignClassificationModel& model,
   for (const SignSample* s : samples) {
     const auto t = Clock::now();
     const pipeline::SignClassification c = model.classify(s->crop, s->shape);
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    ms.push_back(msSince(t));
     ev.acc.addSample(s->shape, s->class_id, c.class_id);
   }
   ev.ms_per_sign = median(ms);
@@ -697,8 +739,7 @@ SignEvaluation evaluateModel(const pipeline::SignClassificationModel& model,
 SignDataset loadOrRenderSignDataset(const TrainOptions& opt, std::string* dir_used) {
   const fs::path out(opt.out_dir);
   if (!opt.dataset_dir.empty() && fs::exists(fs::path(opt.dataset_dir) / "samples.csv")) {
-    if (opt.progress)
-      std::fprintf(stderr, "[ades] reading the dataset in %s\n", opt.dataset_dir.c_str());
+    status(opt.progress, "reading the dataset in " + opt.dataset_dir);
     if (dir_used) *dir_used = opt.dataset_dir;
     return readSignDataset(opt.dataset_dir);
   }
@@ -708,10 +749,8 @@ SignDataset loadOrRenderSignDataset(const TrainOptions& opt, std::string* dir_us
   const auto t = Clock::now();
   SignDataset d = renderSignDataset(data);
   writeSignDataset(d, dir);
-  if (opt.progress)
-    std::fprintf(stderr, "[ades] rendered %zu samples in %.0f s, wrote them to %s\n",
-                 d.samples.size(), std::chrono::duration<double>(Clock::now() - t).count(),
-                 dir.c_str());
+  status(opt.progress, "rendered " + std::to_string(d.samples.size()) + " samples in " +
+                           fixed(msSince(t) / 1000.0, 0) + " s, wrote them to " + dir);
   if (dir_used) *dir_used = dir;
   return d;
 }

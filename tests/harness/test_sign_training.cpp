@@ -1,5 +1,6 @@
 // Sign classification training from the harness: dataset files, model specs, training and
-// evaluation on synthetic crops, the confusion image, and one small real render.
+// evaluation on synthetic crops, the confusion image, and one small real render; the sign
+// studies (Tables 4.1 / 4.2, the lighting sweep) with a part of their detectors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ades/ground_truth/sign_scoring.hpp"
+#include "ades/harness/sign_tables.hpp"
 #include "ades/harness/sign_training.hpp"
 #include "ades/sim/sign_catalog.hpp"
 
@@ -338,6 +340,68 @@ TEST(SignTraining, RenderedDatasetIsDeterministic) {
   }
   EXPECT_EQ(a.target_views, b.target_views);
   EXPECT_EQ(a.held_out_target_views, b.held_out_target_views);
+}
+
+std::vector<std::string> readLines(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(f, line)) out.push_back(line);
+  return out;
+}
+
+// Without the peer, Tables 4.1 and 4.2 keep the GA's four columns and drop the peer's.
+TEST(SignStudies, Chapter4WithoutThePeerHasNoPeerColumn) {
+  TempDir dir;
+  Chapter4TableOptions o;
+  o.scenarios = {std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml"};
+  o.max_frames = 10;
+  o.out_dir = dir.path.string();
+  o.detectors = {"ga"};
+  o.progress = false;
+  std::ostringstream os;
+  runChapter4Tables(o, os);
+  for (const char* table : {"table_4_1", "table_4_2"}) {
+    const auto csv = readLines(dir.path / (std::string(table) + ".csv"));
+    ASSERT_FALSE(csv.empty()) << table;
+    EXPECT_EQ(csv[0], "row,col1,col2,col3,col4") << table;
+    for (const auto& row : csv)
+      EXPECT_EQ(std::count(row.begin(), row.end(), ','), 4) << table << ": " << row;
+  }
+  EXPECT_EQ(os.str().find("peer"), std::string::npos) << os.str();
+}
+
+TEST(SignStudies, Chapter4NeedsTheGaAndKnownDetectors) {
+  Chapter4TableOptions o;
+  o.scenarios = {std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml"};
+  o.progress = false;
+  std::ostringstream os;
+  for (const auto& list :
+       {std::vector<std::string>{"peer"}, {}, std::vector<std::string>{"ga", "houghp"}}) {
+    o.detectors = list;
+    EXPECT_THROW(runChapter4Tables(o, os), InputError) << list.size();
+  }
+}
+
+// The peer alone: only its two rows (dynamic and fixed alpha, beta) per preset.
+TEST(SignStudies, LightingSweepOfThePeerAlone) {
+  TempDir dir;
+  LightingSweepOptions o;
+  o.scenario = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
+  o.presets = {"day"};
+  o.max_frames = 10;
+  o.out_dir = dir.path.string();
+  o.detectors = {"peer"};
+  o.progress = false;
+  std::ostringstream os;
+  runLightingSweep(o, os);
+  const auto csv = readLines(dir.path / "lighting_sweep.csv");
+  ASSERT_EQ(csv.size(), 3u);  // the header and two rows
+  EXPECT_EQ(csv[1].rfind("day,peer dynamic,", 0), 0u) << csv[1];
+  EXPECT_EQ(csv[2].rfind("day,peer fixed,", 0), 0u) << csv[2];
+  EXPECT_TRUE(fs::exists(dir.path / "lighting_sweep.png"));
+  o.detectors = {};
+  EXPECT_THROW(runLightingSweep(o, os), InputError);
 }
 
 }  // namespace

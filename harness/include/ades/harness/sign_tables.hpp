@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ades/ground_truth/sign_scoring.hpp"
+#include "ades/harness/input_error.hpp"
 #include "ades/harness/run_loop.hpp"
 #include "ades/pipeline/sign_types.hpp"
 #include "ades/sim/scenario.hpp"
@@ -49,11 +50,16 @@ struct Chapter4TableOptions {
   std::vector<std::string> scenarios;  ///< scenario files; empty: the default set
   long max_frames = -1;                ///< per scenario
   std::string out_dir = "out/tables";  ///< table_4_1.{md,csv}, table_4_2.{md,csv}, tables_4.json
+  /// Sign detectors of the registry (methods.hpp) to run: "ga" (required: the tables' columns
+  /// are the GA's settings) and "peer" (the peer column; without it the tables have none).
+  /// Anything else, or no "ga", is an InputError.
+  std::vector<std::string> detectors = {"ga", "peer"};
   bool progress = true;
 };
 /// The default scenario set of the tables (in ADES_SCENARIO_DIR order given by the caller).
 std::vector<std::string> defaultChapter4Scenarios(const std::string& scenario_dir);
 /// Runs Tables 4.1 and 4.2's parameter columns (plus the peer) and prints and writes them.
+/// Throws InputError for a detector list it cannot run.
 void runChapter4Tables(const Chapter4TableOptions& options, std::ostream& os);
 
 struct LightingSweepOptions {
@@ -61,9 +67,14 @@ struct LightingSweepOptions {
   std::vector<std::string> presets;  ///< empty: every preset
   long max_frames = -1;
   std::string out_dir = "out/lighting";  ///< lighting_sweep.{csv,json,png}
+  /// Sign detectors of the registry to sweep: "ga" (dynamic, fixed and bad-light rows) and
+  /// "peer" (dynamic and fixed rows); either alone gives only its rows. Anything else, or an
+  /// empty list, is an InputError.
+  std::vector<std::string> detectors = {"ga", "peer"};
   bool progress = true;
 };
 /// Dynamic (Eq. 4.3) vs fixed α, β for the GA and the peer under each lighting preset.
+/// Throws InputError for a detector list it cannot run.
 void runLightingSweep(const LightingSweepOptions& options, std::ostream& os);
 
 }  // namespace ades::harness
