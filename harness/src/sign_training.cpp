@@ -437,11 +437,49 @@ long jsonKeyLine(const std::string& text, const std::string& key) {
   return 1 + std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n');
 }
 
-}  // namespace
+// One row of samples.csv (its 9 cells); index_expected: the rows before it.
+SignSample parseSampleRow(const std::vector<std::string>& c, const std::string& csv_name,
+                          long line_no, std::size_t index_expected) {
+  static const char* const fields[] = {
+      "index",      "class_id",         "shape", "scene",   "frame",
+      "distance_m", "visible_fraction", "split", "lighting"};
+  SignSample s;
+  const long index = parseLong(c[0], csv_name, line_no, fields[0]);
+  if (index != static_cast<long>(index_expected))
+    inputError(csv_name, line_no, fields[0],
+               "expected " + std::to_string(index_expected) + " (rows in order)");
+  s.class_id = static_cast<int>(parseLong(c[1], csv_name, line_no, fields[1]));
+  if (sim::findSignClass(s.class_id) == nullptr)
+    inputError(csv_name, line_no, fields[1], "unknown catalog id " + c[1]);
+  if (c[2] == "circle") {
+    s.shape = SignShape::kCircle;
+  } else if (c[2] == "triangle") {
+    s.shape = SignShape::kTriangle;
+  } else {
+    inputError(csv_name, line_no, fields[2], "expected circle or triangle, got '" + c[2] + "'");
+  }
+  s.scene = static_cast<int>(parseLong(c[3], csv_name, line_no, fields[3]));
+  s.frame = parseLong(c[4], csv_name, line_no, fields[4]);
+  if (s.scene < 0 || s.frame < 0)
+    inputError(csv_name, line_no, s.scene < 0 ? fields[3] : fields[4], "must not be negative");
+  s.distance_m = parseDouble(c[5], csv_name, line_no, fields[5]);
+  if (s.distance_m < 0) inputError(csv_name, line_no, fields[5], "must not be negative");
+  s.visible_fraction = parseDouble(c[6], csv_name, line_no, fields[6]);
+  if (s.visible_fraction < 0 || s.visible_fraction > 1)
+    inputError(csv_name, line_no, fields[6], "expected 0..1, got " + c[6]);
+  if (c[7] == "train") {
+    s.held_out = false;
+  } else if (c[7] == "held_out") {
+    s.held_out = true;
+  } else {
+    inputError(csv_name, line_no, fields[7], "expected train or held_out, got '" + c[7] + "'");
+  }
+  if (c[8].empty()) inputError(csv_name, line_no, fields[8], "empty");
+  s.lighting = c[8];
+  return s;
+}
 
-SignDataset readSignDataset(const std::string& dir_name) {
-  const fs::path dir(dir_name);
-  SignDataset d;
+void readSamplesCsv(const fs::path& dir, SignDataset& d) {
   const std::string csv_name = (dir / "samples.csv").string();
   std::ifstream csv(csv_name);
   if (!csv) inputError(csv_name, 0, "file", "cannot open");
@@ -451,8 +489,6 @@ SignDataset readSignDataset(const std::string& dir_name) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != kSamplesHeader)
     inputError(csv_name, 1, "header", std::string("expected '") + kSamplesHeader + "'");
-  const char* const fields[] = {"index",      "class_id",         "shape", "scene",   "frame",
-                                "distance_m", "visible_fraction", "split", "lighting"};
   while (std::getline(csv, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -460,42 +496,12 @@ SignDataset readSignDataset(const std::string& dir_name) {
     const std::vector<std::string> c = splitCsv(line);
     if (c.size() != 9)
       inputError(csv_name, line_no, "row", "expected 9 fields, got " + std::to_string(c.size()));
-    SignSample s;
-    const long index = parseLong(c[0], csv_name, line_no, fields[0]);
-    if (index != static_cast<long>(d.samples.size()))
-      inputError(csv_name, line_no, fields[0],
-                 "expected " + std::to_string(d.samples.size()) + " (rows in order)");
-    s.class_id = static_cast<int>(parseLong(c[1], csv_name, line_no, fields[1]));
-    if (sim::findSignClass(s.class_id) == nullptr)
-      inputError(csv_name, line_no, fields[1], "unknown catalog id " + c[1]);
-    if (c[2] == "circle") {
-      s.shape = SignShape::kCircle;
-    } else if (c[2] == "triangle") {
-      s.shape = SignShape::kTriangle;
-    } else {
-      inputError(csv_name, line_no, fields[2], "expected circle or triangle, got '" + c[2] + "'");
-    }
-    s.scene = static_cast<int>(parseLong(c[3], csv_name, line_no, fields[3]));
-    s.frame = parseLong(c[4], csv_name, line_no, fields[4]);
-    if (s.scene < 0 || s.frame < 0)
-      inputError(csv_name, line_no, s.scene < 0 ? fields[3] : fields[4], "must not be negative");
-    s.distance_m = parseDouble(c[5], csv_name, line_no, fields[5]);
-    if (s.distance_m < 0) inputError(csv_name, line_no, fields[5], "must not be negative");
-    s.visible_fraction = parseDouble(c[6], csv_name, line_no, fields[6]);
-    if (s.visible_fraction < 0 || s.visible_fraction > 1)
-      inputError(csv_name, line_no, fields[6], "expected 0..1, got " + c[6]);
-    if (c[7] == "train") {
-      s.held_out = false;
-    } else if (c[7] == "held_out") {
-      s.held_out = true;
-    } else {
-      inputError(csv_name, line_no, fields[7], "expected train or held_out, got '" + c[7] + "'");
-    }
-    if (c[8].empty()) inputError(csv_name, line_no, fields[8], "empty");
-    s.lighting = c[8];
-    d.samples.push_back(std::move(s));
+    d.samples.push_back(parseSampleRow(c, csv_name, line_no, d.samples.size()));
   }
+}
 
+// crops.png: the samples' crops, row-major in sample order.
+void readCrops(const fs::path& dir, SignDataset& d) {
   const std::string png_name = (dir / "crops.png").string();
   const cv::Mat mosaic = cv::imread(png_name, cv::IMREAD_GRAYSCALE);
   if (mosaic.empty()) inputError(png_name, 0, "image", "cannot read the PNG");
@@ -513,7 +519,10 @@ SignDataset readSignDataset(const std::string& dir_name) {
         cv::Rect((i % kMosaicColumns) * kCropPx, (i / kMosaicColumns) * kCropPx, kCropPx, kCropPx));
     cv::threshold(tile, d.samples[i].crop, 127, 255, cv::THRESH_BINARY);
   }
+}
 
+void readViews(const fs::path& dir, SignDataset& d) {
+  const int n = static_cast<int>(d.samples.size());
   const std::string json_name = (dir / "views.json").string();
   std::ifstream jf(json_name);
   if (!jf) inputError(json_name, 0, "file", "cannot open");
@@ -555,6 +564,16 @@ SignDataset readSignDataset(const std::string& dir_name) {
   if (j.contains("samples") && (!j["samples"].is_number_integer() || j["samples"].get<long>() != n))
     inputError(json_name, jsonKeyLine(t, "samples"), "samples",
                "does not match the " + std::to_string(n) + " rows of samples.csv");
+}
+
+}  // namespace
+
+SignDataset readSignDataset(const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  SignDataset d;
+  readSamplesCsv(dir, d);
+  readCrops(dir, d);
+  readViews(dir, d);
   return d;
 }
 
