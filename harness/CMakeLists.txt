@@ -28,6 +28,22 @@ target_link_libraries(ades_harness
   PUBLIC ades::options ades::sim ades::renderer ades::ground_truth ades::pipeline
   PRIVATE Threads::Threads nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc opencv_imgcodecs)
 
-add_executable(ades src/main.cpp)
+# One file per subcommand (cli/), main() only turns errors into exit codes.
+add_executable(ades
+  src/main.cpp
+  src/cli/common.cpp
+  src/cli/run_command.cpp
+  src/cli/render_command.cpp
+  src/cli/strip_command.cpp
+  src/cli/signs_command.cpp
+  src/cli/detect_command.cpp
+  src/cli/train_command.cpp
+  src/cli/methods_command.cpp
+  src/cli/bench_command.cpp
+  src/cli/bench_chapter4_command.cpp
+  src/cli/bench_chapter5_command.cpp
+  src/cli/bench_lanes_command.cpp
+  src/cli/bench_lighting_command.cpp
+)
 target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(ades PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}" ADES_MODEL_DIR="${ADES_MODEL_DIR}")

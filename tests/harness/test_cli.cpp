@@ -61,8 +61,9 @@ TEST(Cli, MissingScenarioFileIsAUsageError) {
 
 TEST(Cli, ShortRunWritesCompleteOutputs) {
   const fs::path out = freshDir("short");
-  const Result r = runCli(std::string("run ") + ADES_SCENARIO_DIR +
-                          "/straight_day.yaml --frames 40 --video -q --out " + out.string());
+  const Result r =
+      runCli(std::string("run ") + ADES_SCENARIO_DIR +
+             "/straight_day.yaml --frames 40 --video -q --methods all --out " + out.string());
   // 40 frames may or may not meet the full run's thresholds; either way the outputs are whole.
   EXPECT_TRUE(r.code == 0 || r.code == 3) << r.output;
   EXPECT_NE(r.output.find("mht"), std::string::npos);
@@ -162,7 +163,7 @@ TEST(Cli, ShortRunWritesCompleteOutputs) {
 TEST(Cli, Chapter4TablesHaveTheThesisLayout) {
   const fs::path out = freshDir("tables");
   // Frames 0-129 of straight_day hold a circle and a triangle target close enough to count.
-  const Result r = runCli(std::string("bench tables --chapter 4 -q --frames 130 --scenarios ") +
+  const Result r = runCli(std::string("bench chapter4 -q --frames 130 --scenarios ") +
                           ADES_SCENARIO_DIR + "/straight_day.yaml --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* row : {"Fitness threshold", "Population size", "Epoch number",
@@ -188,9 +189,13 @@ TEST(Cli, Chapter4TablesHaveTheThesisLayout) {
   EXPECT_GE(v[6]["triangle"]["tp"].get<long>(), v[0]["triangle"]["tp"].get<long>());
 }
 
-TEST(Cli, TablesRefuseAnotherChapter) {
-  const Result r = runCli("bench tables --chapter 3");
+TEST(Cli, BenchNamesItsStudiesAsSubcommands) {
+  const Result r = runCli("bench tables --chapter 4");  // the old form is gone
   EXPECT_EQ(r.code, 2) << r.output;
+  const Result help = runCli("bench --help");
+  EXPECT_EQ(help.code, 0);
+  for (const char* sub : {"chapter4", "chapter5", "lanes", "lighting"})
+    EXPECT_NE(help.output.find(sub), std::string::npos) << sub;
 }
 
 TEST(Cli, LaneBenchScoresEveryMethodOnTheSameFrames) {
@@ -235,6 +240,98 @@ TEST(Cli, LightingSweepRejectsAnUnknownPreset) {
   const Result r = runCli("bench lighting -q --presets noon");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("noon"), std::string::npos) << r.output;
+}
+
+TEST(Cli, LightingSweepRunsTheChosenDetectorsOnly) {
+  const fs::path out = freshDir("lighting_ga");
+  const Result r = runCli(
+      std::string("bench lighting -q --frames 5 --presets day --methods ga --out ") + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream f(out / "lighting_sweep.json");
+  const auto j = nlohmann::json::parse(f);
+  for (const auto& d : j["presets"][0]["detectors"])
+    EXPECT_EQ(d["name"].get<std::string>().rfind("ga", 0), 0u) << d.dump();
+}
+
+TEST(Cli, SignsListAndSheetAreSubcommands) {
+  const Result list = runCli("signs list");
+  ASSERT_EQ(list.code, 0) << list.output;
+  EXPECT_NE(list.output.find("speed_limit_50"), std::string::npos);
+  EXPECT_NE(list.output.find("\tcircle\t"), std::string::npos);
+  const fs::path out = freshDir("sheet");
+  const Result sheet = runCli("signs sheet " + (out / "signs.png").string() + " --cell 64");
+  ASSERT_EQ(sheet.code, 0) << sheet.output;
+  EXPECT_GT(fs::file_size(out / "signs.png"), 1000u);
+  EXPECT_EQ(runCli("signs --list").code, 2);  // the old flag form is gone
+}
+
+// The README's and docs/cli.md's method tables are the registry's, word for word.
+TEST(Cli, MethodTablesInTheDocsAreTheRegistry) {
+  const Result md = runCli("methods --markdown");
+  ASSERT_EQ(md.code, 0);
+  for (const char* doc : {"README.md", "docs/cli.md"}) {
+    std::ifstream f(fs::path(ADES_SCENARIO_DIR).parent_path() / doc);
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string begin = "<!-- methods:begin -->\n", end = "<!-- methods:end -->";
+    const size_t b = text.find(begin), e = text.find(end);
+    ASSERT_NE(b, std::string::npos) << doc;
+    ASSERT_NE(e, std::string::npos) << doc;
+    EXPECT_EQ(text.substr(b + begin.size(), e - b - begin.size()), md.output)
+        << doc << ": regenerate with `ades methods --markdown`";
+  }
+  const Result text = runCli("methods");
+  EXPECT_NE(text.output.find("mht_robust_hmm\tlanes\tyes"), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find("peer\tsigns\tno"), std::string::npos) << text.output;
+}
+
+TEST(Cli, RunRejectsAnUnknownMethod) {
+  const fs::path out = freshDir("bad_method");
+  const Result r = runCli(std::string("run ") + ADES_SCENARIO_DIR +
+                          "/straight_day.yaml --methods mht,hough3d --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("hough3d"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// An expectation on a method that will not run is an error before the run, at its key.
+TEST(Cli, ExpectOnAMethodThatDoesNotRunExits2) {
+  const fs::path out = freshDir("expect_not_run");
+  const std::string sc = std::string(ADES_SCENARIO_DIR) + "/straight_day.yaml";
+  const Result r = runCli("run " + sc + " --methods mht,ga --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  // straight_day expects lanes.tusimple.accuracy, a metric of the shipped tracked method.
+  EXPECT_NE(r.output.find(sc + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expect.lanes.tusimple.accuracy: metric of method 'mht_robust_hmm', "
+                          "which does not run"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A scenario names its methods; the run writes their metrics and no others.
+TEST(Cli, ScenarioMethodsChooseWhatRuns) {
+  const fs::path out = freshDir("scenario_methods");
+  const Result r = runCli(std::string("run ") + ADES_TEST_DATA_DIR +
+                          "/methods_peer.yaml -q --frames 10 --no-classify --out " + out.string());
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.output;
+  std::ifstream f(out / "metrics.json");
+  const auto m = nlohmann::json::parse(f);
+  EXPECT_EQ(m["methods"], nlohmann::json({"houghp", "peer"}));
+  EXPECT_TRUE(m.contains("signs_peer"));
+  EXPECT_FALSE(m.contains("signs"));
+  EXPECT_TRUE(m["lanes"]["methods"].contains("houghp"));
+  EXPECT_FALSE(m["lanes"].contains("mht"));
+  EXPECT_TRUE(m["timing_ms"].contains("lanes_houghp"));
+  EXPECT_TRUE(fs::exists(out / "tusimple_houghp.jsonl"));
+  EXPECT_FALSE(fs::exists(out / "tusimple_mht.jsonl"));
+}
+
+TEST(Cli, ScenarioWithAnUnknownMethodExits2AtItsLine) {
+  const std::string bad = std::string(ADES_TEST_DATA_DIR) + "/bad_method.yaml";
+  const Result r = runCli("run " + bad + " -q --frames 1");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(bad + ":10:16: methods: unknown method 'hough3d'"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace
