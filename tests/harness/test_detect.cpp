@@ -333,7 +333,7 @@ TEST(Detect, DetectionOnAnOtherClassIsDontCare) {
 }
 
 // Regression floor on real photos: about 10% under what the GA measured when it was set
-// (overall recall 0.531, precision 0.860 on GTSDB 00800-00899; README, "Measured figures").
+// (overall recall 0.531, precision 0.860 on GTSDB 00800-00899; docs/results.md).
 TEST(Detect, GtsdbDevRecallAndPrecisionHold) {
   const fs::path data = fs::path(ADES_SHARED_DATA) / "gtsdb-dev";
   if (!fs::exists(data / "gt.txt")) GTEST_SKIP() << "no " << data << " (ADES_SHARED_DATA)";

@@ -1,4 +1,4 @@
-// The identity test of issue 6: scenarios/lane_change.yaml driven frame by frame through
+// The lane-identity test: scenarios/lane_change.yaml driven frame by frame through
 // ScenarioWorld, the MHT detector and the HMM tracker. The dashed line the ego crosses in a
 // lane change must stay ONE track while it passes under the camera, and its role must flip:
 // the ego lane's left boundary before a change to the left, its right boundary after it (and

@@ -104,7 +104,7 @@ TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   const Scenario sc = loadScenario(kScenarios + "/straight_day.yaml");
   ASSERT_EQ(sc.expectations.size(), 12u);
   EXPECT_EQ(sc.expectations[2].metric, "signs_gt.views_counted");
-  // The issue-4 sign targets: TPR floors per shape and a false-positive ceiling.
+  // The GA sign detector: TPR floors per shape and a false-positive ceiling.
   EXPECT_EQ(sc.expectations[3].metric, "signs.circle.tpr");
   EXPECT_DOUBLE_EQ(sc.expectations[3].min, 0.95);
   EXPECT_EQ(sc.expectations[4].metric, "signs.triangle.tpr");
@@ -112,10 +112,10 @@ TEST(DefaultScenario, CarriesItsRegressionThresholds) {
   EXPECT_EQ(sc.expectations[5].metric, "signs.fp_per_frame");
   EXPECT_DOUBLE_EQ(sc.expectations[5].max, 0.05);
   EXPECT_TRUE(std::isinf(sc.expectations[5].min));
-  // Issue 5: classification error ceilings for the default model.
+  // Classification error ceilings for the default model.
   EXPECT_EQ(sc.expectations[8].metric, "classification.overall.error_rate");
   EXPECT_DOUBLE_EQ(sc.expectations[8].max, 0.10);
-  // Issue 6: the tracked lanes by TuSimple and CULane rules.
+  // The shipped tracked lanes by TuSimple and CULane rules.
   EXPECT_EQ(sc.expectations[9].metric, "lanes.tusimple.accuracy");
   EXPECT_DOUBLE_EQ(sc.expectations[9].min, 0.95);
   EXPECT_EQ(sc.expectations[10].metric, "lanes.culane.f1");

@@ -1,6 +1,6 @@
 #pragma once
 /// Scenario files (YAML): what to drive, where, seen through which camera, under which light.
-/// The format is documented in README.md ("Scenario format").
+/// The format is documented in docs/scenario_format.md.
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
