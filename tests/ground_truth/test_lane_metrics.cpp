@@ -390,5 +390,349 @@ TEST(LaneMetrics, GroundTruthPolylines) {
   EXPECT_EQ(lanes[0], g.image_polyline);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The per-frame scorer and the rewritten free functions against the straightforward
+// implementations they replace, on random lanes: every value must be the same double.
+
+/// scoreCulane() as first written: a full-frame mask per lane, full-frame IoU per pair.
+CulaneFrameScore referenceCulane(const std::vector<LanePolyline>& pred,
+                                 const std::vector<LanePolyline>& gt, cv::Size frame,
+                                 const CulaneParams& p = {}) {
+  const int width_px = p.width_px > 0 ? p.width_px : culaneLaneWidthPx(frame.width);
+  CulaneFrameScore s;
+  s.iou.assign(gt.size(), std::vector<double>(pred.size(), 0.0));
+  std::vector<cv::Mat> pred_masks;
+  for (const auto& d : pred) pred_masks.push_back(culaneLaneMask(d, frame, width_px));
+  for (size_t g = 0; g < gt.size(); ++g) {
+    if (gt[g].size() < 2) continue;
+    const cv::Mat gm = culaneLaneMask(gt[g], frame, width_px);
+    for (size_t d = 0; d < pred.size(); ++d)
+      if (pred[d].size() >= 2) s.iou[g][d] = maskIou(gm, pred_masks[d]);
+  }
+  const std::vector<int> assign = maxWeightAssignment(s.iou);
+  for (size_t g = 0; g < gt.size(); ++g)
+    if (assign[g] >= 0 && s.iou[g][size_t(assign[g])] > p.iou_threshold)
+      s.matches.emplace_back(int(g), assign[g]);
+  s.tp = int(s.matches.size());
+  s.fp = int(pred.size()) - s.tp;
+  s.fn = int(gt.size()) - s.tp;
+  return s;
+}
+
+/// scoreTusimple() as first written.
+TusimpleFrameScore referenceTusimple(const std::vector<TusimpleLane>& pred,
+                                     const std::vector<TusimpleLane>& gt,
+                                     const std::vector<int>& h_samples, int frame_width,
+                                     double run_time_ms = 0.0, const TusimpleParams& p = {}) {
+  if (run_time_ms > p.max_run_time_ms || gt.size() + 2 < pred.size()) return {0.0, 0.0, 1.0};
+  const double base = p.pixel_thresh_px * frame_width / double(TusimpleParams::kTusimpleWidthPx);
+  std::vector<double> line_accs;
+  double fn = 0, matched = 0;
+  for (const auto& g : gt) {
+    const double thresh = base / std::cos(tusimpleLaneAngle(g, h_samples));
+    double max_acc = 0.0;
+    for (const auto& d : pred) max_acc = std::max(max_acc, tusimpleLineAccuracy(d, g, thresh));
+    if (max_acc < p.pt_thresh)
+      fn += 1;
+    else
+      matched += 1;
+    line_accs.push_back(max_acc);
+  }
+  const double fp = double(pred.size()) - matched;
+  if (gt.size() > 4 && fn > 0) fn -= 1;
+  double s = 0;
+  for (double a : line_accs) s += a;
+  if (gt.size() > 4) s -= *std::min_element(line_accs.begin(), line_accs.end());
+  const double denom = std::max(std::min(4.0, double(gt.size())), 1.0);
+  return {s / denom, pred.empty() ? 0.0 : fp / double(pred.size()), fn / denom};
+}
+
+/// lateralErrorMetres() as first written (each vertex back-projected twice).
+double referenceLateralMetres(const LanePolyline& gt, const LanePolyline& pred, double distance_m,
+                              const sim::PinholeCamera& camera, double ground_z) {
+  const Eigen::Vector3d cam = camera.position();
+  Eigen::Vector3d fwd = camera.pixelRay({camera.cx(), camera.cy()});
+  fwd.z() = 0;
+  if (fwd.norm() < 1e-9) return NAN;
+  fwd.normalize();
+  const Eigen::Vector3d right = fwd.cross(Eigen::Vector3d::UnitZ());
+  auto ground = [&](const cv::Point2d& q) { return camera.pixelToGround({q.x, q.y}, ground_z); };
+  auto ahead = [&](const Eigen::Vector3d& w) { return (w - cam).dot(fwd); };
+  for (size_t i = 0; i + 1 < gt.size(); ++i) {
+    const auto a = ground(gt[i]), b = ground(gt[i + 1]);
+    if (!a || !b) continue;
+    const double fa = ahead(*a), fb = ahead(*b);
+    if ((fa - distance_m) * (fb - distance_m) > 0 || fa == fb) continue;
+    const double t = (distance_m - fa) / (fb - fa);
+    const auto at = camera.project(*a + t * (*b - *a));
+    if (!at) return NAN;
+    const double v = at->y();
+    const double u_pred = laneXAtRow(pred, v);
+    if (!std::isfinite(u_pred)) return NAN;
+    const auto p = ground({u_pred, v});
+    if (!p) return NAN;
+    return (*p - (*a + t * (*b - *a))).dot(right);
+  }
+  return NAN;
+}
+
+/// Random lanes of every kind the metrics meet: straight and curved lanes across the ROI,
+/// lanes running out of the frame (some far out), degenerate ones (empty, one vertex, all
+/// vertices in one pixel), dense ground-truth-like polylines with repeated pixels, horizontal
+/// and back-and-forth pieces, and noisy copies of reference lanes so that pairs match.
+class LaneGen {
+ public:
+  LaneGen(unsigned seed, cv::Size frame) : rng_(seed), frame_(frame) {}
+
+  double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
+  int pick(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
+
+  LanePolyline lane() {
+    const double w = frame_.width, h = frame_.height;
+    const double v_near = uni(0.6 * h, h + 0.2 * h), v_far = uni(0.3 * h, v_near);
+    switch (pick(0, 9)) {
+      case 0:  // straight, near end first
+        return {{uni(-0.2 * w, 1.2 * w), v_near}, {uni(-0.2 * w, 1.2 * w), v_far}};
+      case 1:
+      case 2: {  // curve x = c0 + c1 t + c2 t^2 with 2..250 vertices
+        const int n = pick(2, 250);
+        const double c0 = uni(-0.1 * w, 1.1 * w), c1 = uni(-1.5, 1.5) * (v_near - v_far),
+                     c2 = uni(-0.5, 0.5) * w;
+        LanePolyline l;
+        for (int k = 0; k < n; ++k) {
+          const double t = double(k) / (n - 1);
+          // Dense far end as projected ground truth: the rows bunch up toward the horizon.
+          const double tv = 1.0 - (1.0 - t) * (1.0 - t);
+          l.push_back({c0 + c1 * t + c2 * t * t, v_near + (v_far - v_near) * tv});
+        }
+        return l;
+      }
+      case 3:  // out of the frame, some far out (int limits of the rounding are not reached)
+        return {{uni(-3e4, 3e4), uni(-3e4, 3e4)},
+                {uni(-0.5 * w, 1.5 * w), uni(-0.5 * h, 1.5 * h)},
+                {uni(-3e4, 3e4), uni(-3e4, 3e4)}};
+      case 4: {  // degenerate
+        switch (pick(0, 2)) {
+          case 0:
+            return {};
+          case 1:
+            return {{uni(0, w), uni(0, h)}};
+          default: {
+            const cv::Point2d c(std::round(uni(0, w)), std::round(uni(0, h)));
+            LanePolyline l;
+            for (int k = pick(2, 6); k > 0; --k)
+              l.push_back(c + cv::Point2d(uni(-0.4, 0.4), uni(-0.4, 0.4)));
+            return l;
+          }
+        }
+      }
+      case 5: {  // random walk: horizontal steps, reversals, repeated pixels
+        LanePolyline l = {{uni(0, w), uni(0, h)}};
+        for (int k = pick(1, 30); k > 0; --k) {
+          const double step = pick(0, 3) == 0 ? 0.0 : uni(-15, 15);
+          l.push_back(l.back() + cv::Point2d(uni(-15, 15), pick(0, 2) == 0 ? 0.0 : step));
+        }
+        return l;
+      }
+      case 6: {  // near the frame's edges and corners
+        const double x = pick(0, 1) ? uni(-6, 6) : w - 1 + uni(-6, 6);
+        return {{x, uni(-6, h + 6)}, {x + uni(-20, 20), uni(-6, h + 6)}};
+      }
+      default: {  // a copy of a reference lane, shifted and jittered, some vertices dropped
+        if (refs_.empty()) return {{uni(0, w), v_near}, {uni(0, w), v_far}};
+        const LanePolyline& r = refs_[size_t(pick(0, int(refs_.size()) - 1))];
+        const double dx = uni(-6, 6), dy = uni(-2, 2), jitter = uni(0, 1.5);
+        LanePolyline l;
+        for (const auto& q : r)
+          if (pick(0, 4) != 0 || r.size() <= 2)
+            l.push_back(q + cv::Point2d(dx + uni(-jitter, jitter), dy + uni(-jitter, jitter)));
+        return l;
+      }
+    }
+  }
+
+  /// 0..max_n lanes; reference lanes are remembered for the copies.
+  std::vector<LanePolyline> lanes(int max_n, bool remember) {
+    std::vector<LanePolyline> out;
+    for (int k = pick(0, max_n); k > 0; --k) out.push_back(lane());
+    if (remember) refs_ = out;
+    return out;
+  }
+
+ private:
+  std::mt19937 rng_;
+  cv::Size frame_;
+  std::vector<LanePolyline> refs_;
+};
+
+void expectSameCulane(const CulaneFrameScore& got, const CulaneFrameScore& want,
+                      const std::string& what) {
+  ASSERT_EQ(got.iou.size(), want.iou.size()) << what;
+  for (size_t g = 0; g < want.iou.size(); ++g) {
+    ASSERT_EQ(got.iou[g].size(), want.iou[g].size()) << what;
+    for (size_t d = 0; d < want.iou[g].size(); ++d)
+      EXPECT_EQ(got.iou[g][d], want.iou[g][d]) << what << " gt " << g << " pred " << d;
+  }
+  EXPECT_EQ(got.matches, want.matches) << what;
+  EXPECT_EQ(got.tp, want.tp) << what;
+  EXPECT_EQ(got.fp, want.fp) << what;
+  EXPECT_EQ(got.fn, want.fn) << what;
+}
+
+void expectSameTusimple(const TusimpleFrameScore& got, const TusimpleFrameScore& want,
+                        const std::string& what) {
+  EXPECT_EQ(got.accuracy, want.accuracy) << what;
+  EXPECT_EQ(got.fp, want.fp) << what;
+  EXPECT_EQ(got.fn, want.fn) << what;
+}
+
+struct ScorerCase {
+  cv::Size frame;
+  CulaneParams params;
+  int frames;  ///< random frames scored
+};
+
+TEST(LaneFrameScorer, SameScoresAsFullFrameMasks) {
+  const ScorerCase cases[] = {
+      {{kW, kH}, {}, 250},       // the run's frames, 9 px lanes
+      {{kW, kH}, {0.3, 2}, 80},  // even width
+      {{kW, kH}, {0.5, 3}, 80},  // odd width
+      {{64, 40}, {}, 200},       // 1 px lanes: thin cv::line
+      {{1640, 590}, {}, 12},     // CULane's own frames, 30 px lanes
+      {{300, 1}, {}, 50},        // one row
+  };
+
+  long matched_pairs = 0, nonzero_ious = 0;
+  for (size_t c = 0; c < std::size(cases); ++c) {
+    const ScorerCase& sc = cases[c];
+    const std::vector<int> rows =
+        tusimpleHSamples(sc.frame.height, std::min(sc.frame.height, pipeline::kLaneRoiRows));
+    LaneGen gen(unsigned(100 + c), sc.frame);
+    LaneFrameScorer scorer(sc.frame, rows, sc.params);  // kept across frames, as in a run
+    EXPECT_EQ(scorer.laneWidthPx(),
+              sc.params.width_px > 0 ? sc.params.width_px : culaneLaneWidthPx(sc.frame.width));
+    for (int f = 0; f < sc.frames; ++f) {
+      const std::vector<LanePolyline> gt = gen.lanes(6, true);
+      scorer.setGroundTruth(gt);
+      const auto gt_x = tusimpleLanes(gt, rows, sc.frame.width);
+      EXPECT_EQ(scorer.gtTusimple(), gt_x);
+      std::vector<LanePolyline> earlier;  // this frame's lanes of the methods so far
+      for (int method = gen.pick(1, 4); method > 0; --method) {
+        std::vector<LanePolyline> pred = gen.lanes(6, false);
+        // Methods that report lanes another method (or the ground truth) has: a tracker
+        // showing its detector's polylines.
+        if (gen.pick(0, 2) == 0) {
+          std::vector<LanePolyline> shared = earlier;
+          shared.insert(shared.end(), gt.begin(), gt.end());
+          for (const auto& l : shared)
+            if (gen.pick(0, 1) == 0) pred.insert(pred.begin() + gen.pick(0, int(pred.size())), l);
+        }
+        earlier.insert(earlier.end(), pred.begin(), pred.end());
+        const std::string what = "case " + std::to_string(c) + " frame " + std::to_string(f);
+        const CulaneFrameScore want = referenceCulane(pred, gt, sc.frame, sc.params);
+        expectSameCulane(scorer.scoreCulane(pred), want, what + " scorer");
+        expectSameCulane(scoreCulane(pred, gt, sc.frame, sc.params), want, what + " free");
+        matched_pairs += want.tp;
+        for (const auto& r : want.iou)
+          nonzero_ious += std::count_if(r.begin(), r.end(), [](double v) { return v > 0; });
+
+        const auto pred_x = tusimpleLanes(pred, rows, sc.frame.width);
+        const double run_ms = gen.pick(0, 9) == 0 ? 250.0 : 10.0;
+        const TusimpleFrameScore tw = referenceTusimple(pred_x, gt_x, rows, sc.frame.width, run_ms);
+        expectSameTusimple(scorer.scoreTusimple(pred_x, run_ms), tw, what + " scorer");
+        expectSameTusimple(scoreTusimple(pred_x, gt_x, rows, sc.frame.width, run_ms), tw,
+                           what + " free");
+        if (::testing::Test::HasFailure()) return;  // one frame's report is enough
+      }
+    }
+  }
+  // The random lanes do exercise matches and partial overlaps, not only IoU 0.
+  EXPECT_GT(matched_pairs, 300);
+  EXPECT_GT(nonzero_ious, 1000);
+}
+
+TEST(LaneFrameScorer, TusimpleWithManyLanesAndOtherParams) {
+  // Past 4 ground-truth lanes lane.py forgives one; a tighter threshold changes the matches.
+  const auto rows = tusimpleHSamples(kH);
+  LaneGen gen(7, {kW, kH});
+  LaneFrameScorer scorer({kW, kH}, rows);
+  TusimpleParams tight;
+  tight.pixel_thresh_px = 8.0;
+  tight.pt_thresh = 0.6;
+  for (int f = 0; f < 300; ++f) {
+    std::vector<LanePolyline> gt = gen.lanes(8, true);
+    scorer.setGroundTruth(gt);
+    const auto gt_x = tusimpleLanes(gt, rows, kW);
+    const auto pred_x = tusimpleLanes(gen.lanes(9, false), rows, kW);
+    for (const TusimpleParams& p : {TusimpleParams{}, tight}) {
+      const auto want = referenceTusimple(pred_x, gt_x, rows, kW, 0.0, p);
+      expectSameTusimple(scorer.scoreTusimple(pred_x, 0.0, p), want, "frame " + std::to_string(f));
+      expectSameTusimple(scoreTusimple(pred_x, gt_x, rows, kW, 0.0, p), want, "free");
+    }
+  }
+  // Lengths are still checked.
+  EXPECT_THROW(scorer.scoreTusimple({TusimpleLane(3, 1)}), std::invalid_argument);
+}
+
+TEST(LaneFrameScorer, EmptyGroundTruthAndPredictions) {
+  const auto rows = tusimpleHSamples(kH);
+  LaneFrameScorer scorer({kW, kH}, rows);
+  scorer.setGroundTruth({});
+  EXPECT_TRUE(scorer.gtTusimple().empty());
+  const auto none = scorer.scoreCulane({});
+  EXPECT_EQ(none.tp + none.fp + none.fn, 0);
+  EXPECT_TRUE(none.iou.empty());
+  const auto fp = scorer.scoreCulane({vertical(100)});
+  EXPECT_EQ(fp.fp, 1);
+  expectSameTusimple(scorer.scoreTusimple({}), referenceTusimple({}, {}, rows, kW), "empty");
+  // A new frame's ground truth replaces the last one's.
+  scorer.setGroundTruth({vertical(100), vertical(300)});
+  const auto s = scorer.scoreCulane({vertical(300)});
+  EXPECT_EQ(s.matches, (std::vector<std::pair<int, int>>{{1, 0}}));
+  EXPECT_DOUBLE_EQ(s.iou[1][0], 1.0);
+  scorer.setGroundTruth({vertical(200)});
+  EXPECT_EQ(scorer.scoreCulane({vertical(300)}).tp, 0);
+  EXPECT_EQ(scorer.gtTusimple().size(), 1u);
+}
+
+TEST(LaneMetrics, LateralErrorMetresSameAsFirstWritten) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  sim::PinholeCamera cam;
+  int finite = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    cam.setPose({u(rng) * 5, u(rng) * 5, 1.25 + 0.2 * u(rng)}, u(rng) * M_PI,
+                (3.0 + 2.0 * u(rng)) * M_PI / 180.0);
+    const double ground_z = 0.1 * u(rng);
+    // Ground lines through the camera's view: image polylines of points 0.5 m apart.
+    auto line = [&](double y_m, double c, double far_m) {
+      LanePolyline out;
+      const Eigen::Vector3d p0 = cam.position();
+      const Eigen::Vector3d f = cam.pixelRay({cam.cx(), cam.cy()});
+      const Eigen::Vector2d fwd = Eigen::Vector2d(f.x(), f.y()).normalized();
+      const Eigen::Vector2d left(-fwd.y(), fwd.x());
+      for (double x = 3.0; x <= far_m; x += 0.5) {
+        const Eigen::Vector2d q = p0.head<2>() + x * fwd + (y_m + c * x * x) * left;
+        const auto uv = cam.project({q.x(), q.y(), ground_z});
+        if (uv) out.push_back({uv->x(), uv->y()});
+      }
+      return out;
+    };
+    const LanePolyline gt = line(3 * u(rng), 1e-3 * u(rng), 20 + 60 * (u(rng) + 1));
+    const LanePolyline pred =
+        trial % 5 == 0 ? LanePolyline{} : line(3 * u(rng), 1e-3 * u(rng), 5 + 40 * (u(rng) + 1));
+    for (double d : {10.0, 20.0, 35.0}) {
+      const double want = referenceLateralMetres(gt, pred, d, cam, ground_z);
+      const double got = lateralErrorMetres(gt, pred, d, cam, ground_z);
+      if (std::isnan(want))
+        EXPECT_TRUE(std::isnan(got)) << trial;
+      else
+        EXPECT_EQ(got, want) << trial << " at " << d << " m";
+      finite += std::isfinite(want);
+    }
+  }
+  EXPECT_GT(finite, 300);  // most trials reach a distance
+}
+
 }  // namespace
 }  // namespace ades::ground_truth

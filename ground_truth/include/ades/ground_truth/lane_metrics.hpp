@@ -5,6 +5,7 @@
 /// wide image, CULane's 30 px to a 1640 px wide one. The pixels-only parts take plain polylines
 /// so they serve real footage as well as ground truth.
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -199,6 +200,89 @@ struct CulaneFrameScore {
 CulaneFrameScore scoreCulane(const std::vector<LanePolyline>& pred,
                              const std::vector<LanePolyline>& gt, cv::Size frame,
                              const CulaneParams& p = {});
+
+// ---------------------------------------------------------------------------------------------
+// Per-frame scoring of several methods
+
+/// Scores several methods' lanes against one frame's ground truth, with the results of
+/// tusimpleLanes(), scoreTusimple() and scoreCulane() to the bit. `ades run` scores every lane
+/// method on every frame against the same ground truth, so what depends on the ground truth
+/// alone (its TuSimple xs and thresholds, its CULane masks) is made once per frame in
+/// setGroundTruth(), and the buffers are kept from frame to frame. A CULane mask is kept as
+/// the bits of the rows' words that hold its pixels (a 9 px wide lane covers a few percent of a
+/// 512x288 frame), so a pair's IoU counts the common bits of the rows both lanes cover instead
+/// of two full frames. A predicted lane is drawn once per frame however many methods report
+/// it, and not at all when it cannot reach any ground-truth lane (its IoUs are 0 then). Not
+/// thread-safe: scoreCulane() reuses the object's buffers.
+class LaneFrameScorer {
+ public:
+  /// frame: px, the image size the lanes are in; h_samples: px, TuSimple rows
+  /// (tusimpleHSamples()); p: CULane's threshold and lane width.
+  LaneFrameScorer(cv::Size frame, std::vector<int> h_samples, const CulaneParams& p = {});
+
+  /// The frame's ground truth (image polylines, near to far), once per frame before scoring.
+  void setGroundTruth(const std::vector<LanePolyline>& gt);
+
+  /// tusimpleLanes(gt, h_samples, frame width) of the current ground truth.
+  const std::vector<TusimpleLane>& gtTusimple() const { return gt_x_; }
+
+  /// scoreTusimple(pred_x, gtTusimple(), h_samples, frame width, run_time_ms, p).
+  TusimpleFrameScore scoreTusimple(const std::vector<TusimpleLane>& pred_x,
+                                   double run_time_ms = 0.0, const TusimpleParams& p = {}) const;
+
+  /// scoreCulane(pred, gt, frame, CulaneParams of the constructor) of the current ground truth.
+  CulaneFrameScore scoreCulane(const std::vector<LanePolyline>& pred);
+
+  cv::Size frameSize() const { return frame_; }                    ///< px
+  const std::vector<int>& hSamples() const { return h_samples_; }  ///< px, TuSimple rows
+  int laneWidthPx() const { return width_px_; }  ///< px, the CULane masks' line width
+
+ private:
+  /// Row y of a mask: its nonzero pixels lie in words k0..k1 of the row (columns 64 k0 to
+  /// 64 k1 + 63; none when k0 > k1), stored from bits[offset] on.
+  struct MaskRow {
+    int k0, k1;     ///< first and last word of the row holding a nonzero pixel
+    size_t offset;  ///< index of word k0 in bits
+  };
+  /// A CULane mask (culaneLaneMask()) as bits, one per pixel, in 64-column words. Pixels
+  /// outside the rows' words are zero.
+  struct BitMask {
+    int y0 = 0;                  ///< px, first row with a nonzero pixel
+    int y1 = -1;                 ///< px, last such row; y1 < y0 when the mask is empty
+    int k_min = 0, k_max = -1;   ///< first and last word holding a nonzero pixel, any row
+    std::vector<MaskRow> rows;   ///< rows y0..y1
+    std::vector<uint64_t> bits;  ///< bit c % 64 of word c / 64: the pixel in column c
+    long count = 0;              ///< nonzero pixels, countNonZero() of the full mask
+  };
+
+  /// pts_ := the lane's vertices rounded as culaneLaneMask() rounds them, repeats dropped.
+  void roundVertices(const LanePolyline& lane);
+  /// Draws pts_ and takes the mask off the canvas into out, leaving the canvas zero.
+  void drawMask(BitMask& out);
+  /// False when no pixel pts_ draws can fall on a ground-truth lane's pixels.
+  bool mayMeetGroundTruth() const;
+  /// maskIou() of the two full masks.
+  static double iou(const BitMask& a, const BitMask& b);
+
+  cv::Size frame_;
+  std::vector<int> h_samples_;
+  CulaneParams culane_;
+  int width_px_ = 1;                ///< px
+  double reach_ = 0;                ///< px, no pixel of a drawn segment lies farther from it
+  std::vector<TusimpleLane> gt_x_;  ///< px
+  std::vector<double> gt_cos_;      ///< cos(tusimpleLaneAngle()) of each gt_x_ lane
+  std::vector<BitMask> gt_masks_;   ///< the first gt_drawn_.size() hold the ground truth's lanes
+  std::vector<bool> gt_drawn_;      ///< per ground-truth lane: 2 vertices or more (else IoU 0)
+  /// This frame's distinct predicted lanes: the rounded vertices and the mask of the first
+  /// n_pred_ entries. Buffers are kept for the next frames.
+  std::vector<std::vector<cv::Point>> pred_keys_;
+  std::vector<BitMask> pred_masks_;
+  size_t n_pred_ = 0;
+  std::vector<int> pred_index_;  ///< per lane of the current call: its pred_masks_ entry, or -1
+  cv::Mat canvas_;               ///< CV_8UC1 of the frame size, all zero between masks
+  std::vector<int> cand_lo_, cand_hi_;  ///< px, per frame row, the columns a lane may cover
+  std::vector<cv::Point> pts_;          ///< px, the rounded vertices of the lane being drawn
+};
 
 /// Run totals; precision, recall and F1 as CULane's evaluation prints them. A rate with an
 /// empty denominator is NaN.
