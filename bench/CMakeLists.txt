@@ -8,6 +8,7 @@ add_executable(ades_bench
   bench_classify.cpp
   bench_lane_tracking.cpp
   bench_hough.cpp
+  bench_lane_metrics.cpp
 )
 target_link_libraries(ades_bench PRIVATE ades::options ades::harness ades::pipeline
   benchmark::benchmark benchmark::benchmark_main)
