@@ -51,7 +51,8 @@ void addDetectCommand(CLI::App& app, int& exit_code) {
       "detect", "Run a sign detector and a lane method on real images or video, any resolution.");
   cmd->footer(
       "INPUT: a video (a sequence: tracks carry over), one image, or a folder of images (each on "
-      "its own). Frames are resized to 512x288 for the lanes. Writes OUT/signs.json (boxes in "
+      "its own). For the lanes each frame is resized to 512x288 (stretched when it is not 16:9; "
+      "summary.json counts those). Writes OUT/signs.json (boxes in "
       "input pixels), OUT/lanes.tusimple.jsonl (one TuSimple line per image or frame) and "
       "OUT/summary.json (counts, skipped files, timing, evaluation). Exit codes: 0 ok, 1 failed, "
       "2 bad input (missing or unreadable input, malformed gt line, bad option). " +
