@@ -24,7 +24,8 @@ class RunLoop {
         opt_(opt),
         lanes_(methods.lanes),
         frame_size_(sc.camera.width, sc.camera.height),
-        h_samples_(ground_truth::tusimpleHSamples(sc.camera.height)) {
+        h_samples_(ground_truth::tusimpleHSamples(sc.camera.height)),
+        lane_scorer_(frame_size_, h_samples_) {
     res_.scenario = sc.name;
     res_.methods = methods;
     const double dt = 1.0 / pipeline::kFrameRateHz;
@@ -125,7 +126,8 @@ class RunLoop {
     const std::vector<ground_truth::LanePolyline> gt_lanes =
         ground_truth::lanesFromGroundTruth(f.lanes);
     const double ground_z = f.camera.position().z() - f.camera.params().mount_height_m;
-    gt_x_ = ground_truth::tusimpleLanes(gt_lanes, h_samples_, frame_size_.width);
+    lane_scorer_.setGroundTruth(gt_lanes);  // its TuSimple xs and CULane masks, once a frame
+    gt_x_ = lane_scorer_.gtTusimple();
     lane_scores_.resize(lanes.size());
     for (size_t i = 0; i < lanes.size(); ++i) {
       LaneMethodTotals& m = res_.lane_methods[lanes[i].method->name];
@@ -136,9 +138,8 @@ class RunLoop {
       for (const auto& l : lanes[i].polylines)
         if (l.size() >= 2) pred.push_back(l);
       s.tusimple_x = ground_truth::tusimpleLanes(pred, h_samples_, frame_size_.width);
-      m.tusimple.add(
-          ground_truth::scoreTusimple(s.tusimple_x, gt_x_, h_samples_, frame_size_.width));
-      const auto cu = ground_truth::scoreCulane(pred, gt_lanes, frame_size_);
+      m.tusimple.add(lane_scorer_.scoreTusimple(s.tusimple_x));
+      const auto cu = lane_scorer_.scoreCulane(pred);
       m.culane.add(cu);
       for (const auto& [gi, pi] : cu.matches) {
         if (!f.lanes[gi].bounds_ego) continue;
@@ -157,6 +158,7 @@ class RunLoop {
   std::vector<SignRun> signs_;
   cv::Size frame_size_;
   std::vector<int> h_samples_;
+  ground_truth::LaneFrameScorer lane_scorer_;
   std::vector<std::vector<int>> gt_x_;
   std::vector<LaneFrameScores> lane_scores_;
   std::map<std::string, std::vector<double>> times_;
