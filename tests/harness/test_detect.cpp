@@ -77,13 +77,14 @@ std::string gtLine(const std::string& file, int class_id) {
          std::to_string(kCentre.y + kRadius) + ";" + std::to_string(class_id) + "\n";
 }
 
-// The help is short and points to docs/cli.md for the details (aspect ratios, schemas); it
-// still says how frames reach the lane method (resized to 512x288).
+// The help is short and points to docs/cli.md for the details (schemas); it still says how
+// frames reach the lane method (resized to 512x288, other aspect ratios than 16:9 stretched).
 TEST(Detect, HelpExplainsInputsOutputsAndExitCodes) {
   const Result r = runCli("detect --help");
   EXPECT_EQ(r.code, 0);
-  for (const char* s : {"signs.json", "summary.json", "--gt", "--annotate", "--methods", "folder",
-                        "video", "Exit codes", "--lane-gt", "lanes.tusimple.jsonl", "512x288"})
+  for (const char* s :
+       {"signs.json", "summary.json", "--gt", "--annotate", "--methods", "folder", "video",
+        "Exit codes", "--lane-gt", "lanes.tusimple.jsonl", "512x288", "16:9"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
 }
 
