@@ -51,15 +51,16 @@ double lateralErrorAt(const LanePolyline& gt, const LanePolyline& pred, double v
   return (laneXAtRow(pred, v) - laneXAtRow(gt, v)) / px_per_m;  // NaN propagates
 }
 
-double lateralErrorMetres(const LanePolyline& gt, const LanePolyline& pred, double distance_m,
-                          const sim::PinholeCamera& camera, double ground_z) {
+LanePointAhead lanePointAhead(const LanePolyline& gt, double distance_m,
+                              const sim::PinholeCamera& camera, double ground_z) {
   CV_Assert(distance_m > 0);
+  LanePointAhead out;
   const Eigen::Vector3d cam = camera.position();
   Eigen::Vector3d fwd = camera.pixelRay({camera.cx(), camera.cy()});
   fwd.z() = 0;
-  if (fwd.norm() < 1e-9) return NAN;
+  if (fwd.norm() < 1e-9) return out;
   fwd.normalize();
-  const Eigen::Vector3d right = fwd.cross(Eigen::Vector3d::UnitZ());
+  out.right = fwd.cross(Eigen::Vector3d::UnitZ());
   auto ground = [&](const cv::Point2d& q) { return camera.pixelToGround({q.x, q.y}, ground_z); };
   auto ahead = [&](const Eigen::Vector3d& w) { return (w - cam).dot(fwd); };
   // Each vertex is back-projected once: the next segment starts where this one ends.
@@ -73,16 +74,30 @@ double lateralErrorMetres(const LanePolyline& gt, const LanePolyline& pred, doub
     if ((fa - distance_m) * (fb - distance_m) > 0 || fa == fb) continue;
     // Between two dense vertices the image segment is straight; interpolate on the ground.
     const double t = (distance_m - fa) / (fb - fa);
-    const auto at = camera.project(*a + t * (*b - *a));
-    if (!at) return NAN;
-    const double v = at->y();
-    const double u_pred = laneXAtRow(pred, v);
-    if (!std::isfinite(u_pred)) return NAN;
-    const auto p = ground({u_pred, v});
-    if (!p) return NAN;
-    return (*p - (*a + t * (*b - *a))).dot(right);
+    out.ground = *a + t * (*b - *a);
+    const auto at = camera.project(out.ground);
+    if (!at) return out;
+    out.v = at->y();
+    out.valid = true;
+    return out;
   }
-  return NAN;
+  return out;
+}
+
+double lateralErrorMetres(const LanePointAhead& at, const LanePolyline& pred,
+                          const sim::PinholeCamera& camera, double ground_z) {
+  if (!at.valid) return NAN;
+  const double u_pred = laneXAtRow(pred, at.v);
+  if (!std::isfinite(u_pred)) return NAN;
+  const auto p = camera.pixelToGround({u_pred, at.v}, ground_z);
+  if (!p) return NAN;
+  return (*p - at.ground).dot(at.right);
+}
+
+double lateralErrorMetres(const LanePolyline& gt, const LanePolyline& pred, double distance_m,
+                          const sim::PinholeCamera& camera, double ground_z) {
+  return lateralErrorMetres(lanePointAhead(gt, distance_m, camera, ground_z), pred, camera,
+                            ground_z);
 }
 
 AbsErrorSummary summarizeAbsErrors(std::vector<double> values) {

@@ -1,8 +1,10 @@
 #include "ades/harness/run_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "ades/ground_truth/lane_metrics.hpp"
 #include "ades/pipeline/frame.hpp"
@@ -128,15 +130,19 @@ class RunLoop {
     const double ground_z = f.camera.position().z() - f.camera.params().mount_height_m;
     lane_scorer_.setGroundTruth(gt_lanes);  // its TuSimple xs and CULane masks, once a frame
     gt_x_ = lane_scorer_.gtTusimple();
+    // The ego boundaries' points 10 m and 20 m ahead, back-projected once for every method.
+    ahead_.assign(f.lanes.size(), {});
+    for (size_t g = 0; g < f.lanes.size(); ++g)
+      if (f.lanes[g].bounds_ego)
+        ahead_[g] = {ground_truth::lanePointAhead(gt_lanes[g], 10.0, f.camera, ground_z),
+                     ground_truth::lanePointAhead(gt_lanes[g], 20.0, f.camera, ground_z)};
     lane_scores_.resize(lanes.size());
     for (size_t i = 0; i < lanes.size(); ++i) {
       LaneMethodTotals& m = res_.lane_methods[lanes[i].method->name];
       LaneFrameScores& s = lane_scores_[i];
       s.thesis = ground_truth::scoreLanes(f.lanes, lanes[i].lines);
       m.thesis.add(s.thesis);
-      std::vector<ground_truth::LanePolyline> pred;
-      for (const auto& l : lanes[i].polylines)
-        if (l.size() >= 2) pred.push_back(l);
+      const std::vector<ground_truth::LanePolyline>& pred = scorable(lanes[i].polylines);
       s.tusimple_x = ground_truth::tusimpleLanes(pred, h_samples_, frame_size_.width);
       m.tusimple.add(lane_scorer_.scoreTusimple(s.tusimple_x));
       const auto cu = lane_scorer_.scoreCulane(pred);
@@ -144,11 +150,22 @@ class RunLoop {
       for (const auto& [gi, pi] : cu.matches) {
         if (!f.lanes[gi].bounds_ego) continue;
         m.lateral_10m.push_back(
-            ground_truth::lateralErrorMetres(gt_lanes[gi], pred[pi], 10.0, f.camera, ground_z));
+            ground_truth::lateralErrorMetres(ahead_[gi][0], pred[pi], f.camera, ground_z));
         m.lateral_20m.push_back(
-            ground_truth::lateralErrorMetres(gt_lanes[gi], pred[pi], 20.0, f.camera, ground_z));
+            ground_truth::lateralErrorMetres(ahead_[gi][1], pred[pi], f.camera, ground_z));
       }
     }
+  }
+
+  // The polylines a lane metric can score (two points or more), copied only when some are not.
+  const std::vector<ground_truth::LanePolyline>& scorable(
+      const std::vector<ground_truth::LanePolyline>& polylines) {
+    const auto short_line = [](const auto& l) { return l.size() < 2; };
+    if (std::none_of(polylines.begin(), polylines.end(), short_line)) return polylines;
+    pred_.clear();
+    std::copy_if(polylines.begin(), polylines.end(), std::back_inserter(pred_),
+                 [&](const auto& l) { return !short_line(l); });
+    return pred_;
   }
 
   const sim::Scenario& sc_;
@@ -159,6 +176,8 @@ class RunLoop {
   cv::Size frame_size_;
   std::vector<int> h_samples_;
   ground_truth::LaneFrameScorer lane_scorer_;
+  std::vector<std::array<ground_truth::LanePointAhead, 2>> ahead_;
+  std::vector<ground_truth::LanePolyline> pred_;  // per gt lane: 10 m, 20 m
   std::vector<std::vector<int>> gt_x_;
   std::vector<LaneFrameScores> lane_scores_;
   std::map<std::string, std::vector<double>> times_;

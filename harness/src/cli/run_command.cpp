@@ -1,4 +1,5 @@
 // `ades run SCENARIO`: drive, detect, score, write the outputs.
+#include <cstdint>
 #include <iostream>
 #include <memory>
 
@@ -76,6 +77,10 @@ void addRunCommand(CLI::App& app, int& exit_code) {
                   "models/default.model)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-classify", a->no_classify, "Skip sign classification");
+  cmd->add_flag(
+      "--no-render-ahead", [a](std::int64_t) { a->opt.render_ahead = false; },
+      "Render on the pipeline's thread instead of one frame ahead on a second one (the "
+      "same frames and metrics; for timing comparisons)");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress output on stderr");
   cmd->callback([a, &exit_code] { exit_code = run(*a); });
 }

@@ -68,13 +68,28 @@ double laneXAtRow(const LanePolyline& lane, double v);
 double lateralErrorAt(const LanePolyline& gt, const LanePolyline& pred, double v, double px_per_m);
 
 /// Signed lateral error in metres of a predicted lane against a ground-truth lane at a forward
-/// distance (issue 6): on the flat road plane z = ground_z seen through the camera, the point of
+/// distance: on the flat road plane z = ground_z seen through the camera, the point of
 /// the ground-truth polyline whose distance ahead of the camera (along its horizontal viewing
 /// direction) is distance_m fixes an image row; the prediction's column on that row is
 /// back-projected too, and the error is the offset between the two ground points along the
 /// camera's horizontal right axis (positive: prediction to the right). NaN when the
 /// ground-truth lane does not reach that distance or the prediction does not span the row.
 double lateralErrorMetres(const LanePolyline& gt, const LanePolyline& pred, double distance_m,
+                          const sim::PinholeCamera& camera, double ground_z);
+
+/// The ground-truth side of lateralErrorMetres(), which depends on the ground truth alone: the
+/// point of the lane distance_m ahead, so that several methods' lanes are measured against one
+/// back-projection of the ground truth per frame.
+struct LanePointAhead {
+  bool valid = false;      ///< false: the lane does not reach distance_m (every error is NaN)
+  double v = NAN;          ///< px, image row of the point
+  Eigen::Vector3d ground;  ///< m, the point on the road plane (world frame)
+  Eigen::Vector3d right;   ///< the camera's horizontal right axis
+};
+LanePointAhead lanePointAhead(const LanePolyline& gt, double distance_m,
+                              const sim::PinholeCamera& camera, double ground_z);
+/// == lateralErrorMetres(gt, pred, distance_m, camera, ground_z) for at = lanePointAhead(gt, ...).
+double lateralErrorMetres(const LanePointAhead& at, const LanePolyline& pred,
                           const sim::PinholeCamera& camera, double ground_z);
 
 /// Median and 95th percentile (linear interpolation) of |values|; NaN when empty.
