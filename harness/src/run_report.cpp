@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "report_format.hpp"
+#include "score_json.hpp"
 
 namespace ades::harness {
 namespace {
@@ -35,17 +36,6 @@ nlohmann::json lateralJson(const LaneMethodTotals& t) {
   return {{"10m", one(t.lateral_10m)}, {"20m", one(t.lateral_20m)}};
 }
 
-nlohmann::json shapeJson(const ground_truth::SignShapeTotals& t) {
-  return {{"gt", t.gt},
-          {"tp", t.tp},
-          {"fn", t.fn},
-          {"fp", t.fp},
-          {"tpr", num(t.tpr())},
-          {"miss_rate", num(t.missRate())},
-          {"fp_per_frame", num(t.fpPerFrame())},
-          {"precision", num(t.precision())}};
-}
-
 nlohmann::json trackJson(const ground_truth::SignTrackTotals& t) {
   return {{"gt", t.gt}, {"detected", t.detected}, {"tpr", num(t.tpr())}};
 }
@@ -54,8 +44,8 @@ nlohmann::json signsJson(const ground_truth::SignScoreAccumulator& a) {
   const auto c = a.frames(SignShape::kCircle), t = a.frames(SignShape::kTriangle);
   const double fpf = c.frames > 0 ? double(c.fp + t.fp) / c.frames : NAN;
   return {{"fp_per_frame", num(fpf)},
-          {"circle", shapeJson(c)},
-          {"triangle", shapeJson(t)},
+          {"circle", signShapeJson(c)},
+          {"triangle", signShapeJson(t)},
           {"tracks",
            {{"circle", trackJson(a.tracks(SignShape::kCircle))},
             {"triangle", trackJson(a.tracks(SignShape::kTriangle))},

@@ -19,6 +19,7 @@
 #include "atomic_write.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
+#include "score_json.hpp"
 #include "timing.hpp"
 
 namespace fs = std::filesystem;
@@ -49,15 +50,9 @@ namespace {
 
 nlohmann::json resultJson(const SignVariantResult& r) {
   auto shape = [](const ground_truth::SignShapeTotals& t, const ground_truth::SignTrackTotals& tr) {
-    return nlohmann::json{{"gt", t.gt},
-                          {"tp", t.tp},
-                          {"fn", t.fn},
-                          {"fp", t.fp},
-                          {"tpr", num(t.tpr())},
-                          {"miss_rate", num(t.missRate())},
-                          {"fp_per_frame", num(t.fpPerFrame())},
-                          {"precision", num(t.precision())},
-                          {"tracks", {{"gt", tr.gt}, {"detected", tr.detected}}}};
+    nlohmann::json j = signShapeJson(t);
+    j["tracks"] = {{"gt", tr.gt}, {"detected", tr.detected}};
+    return j;
   };
   return {{"name", r.name},
           {"frames", r.frames},
