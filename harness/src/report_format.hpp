@@ -10,14 +10,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "timing.hpp"
+
 namespace ades::harness {
 
 /// NaN for no values.
 inline double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return percentile(std::move(v), 0.5);
 }
 
 /// "n/a" for a NaN or infinity.
