@@ -334,4 +334,17 @@ TEST(Cli, ScenarioWithAnUnknownMethodExits2AtItsLine) {
       << r.output;
 }
 
+// An error building the world (on the render-ahead thread, or inline) reaches the user as the
+// same message and exit code, and nothing is written.
+TEST(Cli, WorldBuildErrorsReachTheUserFromEitherThread) {
+  const std::string bad = std::string(ADES_TEST_DATA_DIR) + "/bad_route.yaml";
+  for (const char* mode : {"", " --no-render-ahead"}) {
+    const fs::path out = freshDir("bad_route");
+    const Result r = runCli("run " + bad + " -q --out " + out.string() + mode);
+    EXPECT_EQ(r.code, 1) << mode << ": " << r.output;
+    EXPECT_NE(r.output.find("unknown edge 'NOPE'"), std::string::npos) << mode << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << mode;
+  }
+}
+
 }  // namespace
