@@ -859,6 +859,23 @@ void addStreetLamps(const RoadNetwork& net, const SceneryParams& p, Clearance& c
   }
 }
 
+/// An object standing outward_m beyond the road's outer edge at a station of a roadside, on
+/// the ground there and aligned with the road; `size_m` = {length, width, height}.
+SceneryObject roadsideObject(SceneryObject::Kind kind, const Roadside& side, const Station& st,
+                             double outward_m, const Eigen::Vector3d& size_m, const Rgb& colour) {
+  SceneryObject o;
+  o.kind = kind;
+  o.base_m = st.point;
+  o.base_m.head<2>() += outwardAt(side, st.tangent) * outward_m;
+  o.base_m.z() = groundZ(st);
+  o.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
+  o.length_m = size_m.x();
+  o.width_m = size_m.y();
+  o.height_m = size_m.z();
+  o.colour = colour;
+  return o;
+}
+
 /// Utility poles at the back of the sidewalk, one every 50-100 m of each roadside (stream
 /// kStreamPoles).
 void addPoles(const std::vector<Roadside>& sides, std::uint32_t seed, Clearance& clear,
@@ -869,16 +886,8 @@ void addPoles(const std::vector<Roadside>& sides, std::uint32_t seed, Clearance&
     for (double s = rng.uniform(10.0, 60.0); s < path.length(); s += rng.uniform(50.0, 100.0)) {
       const double height = rng.uniform(7.0, 9.0);
       const Station st = path.at(s);
-      SceneryObject pole;
-      pole.kind = SceneryObject::Kind::kPole;
-      pole.base_m = st.point;
-      pole.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m - 0.3);
-      pole.base_m.z() = groundZ(st);
-      pole.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
-      pole.length_m = 0.25;
-      pole.width_m = 0.25;
-      pole.height_m = height;
-      pole.colour = kPoleColour;
+      const SceneryObject pole = roadsideObject(SceneryObject::Kind::kPole, side, st,
+                                                kVerge_m - 0.3, {0.25, 0.25, height}, kPoleColour);
       tryPlace(pole, kPostLaneClear_m, kPostJunctionClear_m, clear, out);
     }
   }
@@ -904,16 +913,9 @@ void addBuildings(const std::vector<Roadside>& sides, const SceneryParams& p, st
       const double gap = rng.uniform(0.5, 3.0);
       if (built && s + len <= path.length()) {
         const Station st = path.at(s + len / 2);
-        SceneryObject b;
-        b.kind = SceneryObject::Kind::kBuilding;
-        b.base_m = st.point;
-        b.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m + setback + depth / 2);
-        b.base_m.z() = groundZ(st);
-        b.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
-        b.length_m = len;
-        b.width_m = depth;
-        b.height_m = height;
-        b.colour = colour;
+        const SceneryObject b =
+            roadsideObject(SceneryObject::Kind::kBuilding, side, st, kVerge_m + setback + depth / 2,
+                           {len, depth, height}, colour);
         tryPlace(b, kBuildingLaneClear_m, kBuildingJunctionClear_m, clear, out);
         s += len + gap;
       } else {
@@ -938,16 +940,9 @@ void addTrees(const std::vector<Roadside>& sides, const SceneryParams& p, std::u
       const Rgb colour = kTreeColours[rng.index(kTreeColours.size())];
       if (!grow) continue;
       const Station st = path.at(s);
-      SceneryObject t;
-      t.kind = SceneryObject::Kind::kTree;
-      t.base_m = st.point;
-      t.base_m.head<2>() += outwardAt(side, st.tangent) * (kVerge_m + back + crown / 2);
-      t.base_m.z() = groundZ(st);
-      t.yaw_rad = std::atan2(st.tangent.y(), st.tangent.x());
-      t.length_m = crown;
-      t.width_m = crown;
-      t.height_m = height;
-      t.colour = colour;
+      const SceneryObject t =
+          roadsideObject(SceneryObject::Kind::kTree, side, st, kVerge_m + back + crown / 2,
+                         {crown, crown, height}, colour);
       tryPlace(t, kTreeLaneClear_m, kTreeJunctionClear_m, clear, out);
     }
   }
