@@ -26,6 +26,16 @@ void BM_RenderIdsFullScene(benchmark::State& state) {
   }
 }
 
+// Both in one pass, as the run loop draws them.
+void BM_RenderWithIdsFullScene(benchmark::State& state) {
+  auto& scene = ades::bench::fullScene();
+  cv::Mat frame, ids;
+  for (auto _ : state) {
+    scene.world->renderColourAndIds(frame, ids);
+    benchmark::DoNotOptimize(ids.data);
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_RenderFullScene)
@@ -33,6 +43,10 @@ BENCHMARK(BM_RenderFullScene)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_RenderIdsFullScene)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_RenderWithIdsFullScene)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

@@ -43,11 +43,8 @@ bool FrameSource::produce(SceneFrame& f) {
   f.camera = world_->camera();
   f.sim_ms = msSince(t);
   t = Clock::now();
-  world_->renderColour(f.bgr);
+  world_->renderColourAndIds(f.bgr, f.ids);  // one pass: the geometry is rasterized once
   f.render_ms = msSince(t);
-  t = Clock::now();
-  world_->renderIds(f.ids);
-  f.ids_ms = msSince(t);
   t = Clock::now();
   world_->applyEffects(f.bgr);
   f.effects_ms = msSince(t);

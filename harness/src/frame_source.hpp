@@ -31,7 +31,8 @@ struct SceneFrame {
   cv::Mat ids;                ///< the ID buffer, aligned with bgr
   std::vector<ground_truth::LaneBoundaryGt> lanes;
   std::vector<ground_truth::SignGt> signs;
-  double sim_ms = 0, render_ms = 0, ids_ms = 0, effects_ms = 0, ground_truth_ms = 0;  ///< ms
+  /// ms; render_ms covers the colour frame and the ID buffer, drawn in one pass
+  double sim_ms = 0, render_ms = 0, effects_ms = 0, ground_truth_ms = 0;
 };
 
 /// What the caller needs to know of the world before the first frame.

@@ -88,7 +88,6 @@ class RunLoop {
   void recordScene(const SceneFrame& f) {
     times_["sim"].push_back(f.sim_ms);
     times_["render"].push_back(f.render_ms);
-    times_["render_ids"].push_back(f.ids_ms);
     times_["effects"].push_back(f.effects_ms);
     times_["ground_truth"].push_back(f.ground_truth_ms);
     res_.gt_boundaries += static_cast<long>(f.lanes.size());

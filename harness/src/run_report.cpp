@@ -113,7 +113,7 @@ nlohmann::json lanesJson(const RunResult& r) {
 }  // namespace
 
 std::vector<std::string> timingStages(const MethodSelection& methods) {
-  std::vector<std::string> out = {"sim", "render", "render_ids", "effects", "ground_truth"};
+  std::vector<std::string> out = {"sim", "render", "effects", "ground_truth"};
   for (const auto& m : methods.lanes) out.push_back("lanes_" + m);
   out.push_back("lanes_metrics");
   for (const auto& d : methods.signs)

@@ -79,6 +79,13 @@ void ScenarioWorld::renderColour(cv::Mat& bgr, const sim::Lighting* light) {
   renderer_->render(camera_, l, vehicles_, bgr);
 }
 
+void ScenarioWorld::renderColourAndIds(cv::Mat& bgr, cv::Mat& ids) {
+  sim::Lighting l = scenario_.lighting;
+  l.exposure *= effects_->exposure();
+  renderer_->renderWithIds(camera_, l, vehicles_, bgr, ids);
+  effects_->warpIds(ids);
+}
+
 void ScenarioWorld::renderIds(cv::Mat& ids) {
   renderer_->renderIds(camera_, vehicles_, ids);
   effects_->warpIds(ids);

@@ -278,6 +278,8 @@ struct Renderer::Impl {
   // use) is single-sample.
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   GLuint fbo = 0, colour = 0, depth = 0;
+  GLuint pass_ids = 0;  ///< R32I, the colour target's second attachment (one-pass ids)
+  cv::Mat readback;     ///< the colour buffer as read, BGRA
   GLuint id_fbo = 0, id_colour = 0, id_depth = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   GLuint static_fbo = 0, static_tex = 0;  // static casters only, for the current shadow cell
@@ -347,8 +349,8 @@ struct Renderer::Impl {
     if (makeCurrentNoThrow()) {
       const GLuint fbos[] = {msaa_fbo, fbo, id_fbo, shadow_fbo, static_fbo, cover_fbo};
       glDeleteFramebuffers(6, fbos);
-      const GLuint rbs[] = {msaa_colour, msaa_depth, colour, depth, id_colour, id_depth};
-      glDeleteRenderbuffers(6, rbs);
+      const GLuint rbs[] = {msaa_colour, msaa_depth, colour, depth, id_colour, id_depth, pass_ids};
+      glDeleteRenderbuffers(7, rbs);
       const GLuint texs[] = {shadow_tex, static_tex, cover_tex, sign_tex};
       glDeleteTextures(4, texs);
       const GLuint bufs[] = {vbo,         ibo,         world_vbo,    world_ibo,
@@ -430,6 +432,10 @@ struct Renderer::Impl {
       glBindRenderbuffer(GL_RENDERBUFFER, depth);
       glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+      glGenRenderbuffers(1, &pass_ids);
+      glBindRenderbuffer(GL_RENDERBUFFER, pass_ids);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_R32I, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, pass_ids);
     }
     checkFramebuffer("single-sample");
 
@@ -1207,6 +1213,23 @@ void Renderer::render(const sim::PinholeCamera& camera, const sim::Lighting& lig
 
 void Renderer::render(const sim::PinholeCamera& camera, const sim::Lighting& light,
                       const std::vector<sim::VehicleState>& vehicles, cv::Mat& bgr) {
+  renderPass(camera, light, vehicles, bgr, nullptr);
+}
+
+void Renderer::renderWithIds(const sim::PinholeCamera& camera, const sim::Lighting& light,
+                             const std::vector<sim::VehicleState>& vehicles, cv::Mat& bgr,
+                             cv::Mat& ids) {
+  if (impl_->msaa_fbo) {  // integer ids cannot share a multisampled target
+    renderPass(camera, light, vehicles, bgr, nullptr);
+    renderIds(camera, vehicles, ids);
+    return;
+  }
+  renderPass(camera, light, vehicles, bgr, &ids);
+}
+
+void Renderer::renderPass(const sim::PinholeCamera& camera, const sim::Lighting& light,
+                          const std::vector<sim::VehicleState>& vehicles, cv::Mat& bgr,
+                          cv::Mat* ids) {
   Impl& m = *impl_;
   const int w = m.camera.width, h = m.camera.height;
   if (camera.width() != w || camera.height() != h)
@@ -1232,6 +1255,16 @@ void Renderer::render(const sim::PinholeCamera& camera, const sim::Lighting& lig
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // With ids: the surfaces that write depth (objects, asphalt, ground) also write their id, in
+  // the ID pass' order and depth state, so the nearest surface is the ID pass' one; the paint
+  // and the sky (no depth writes) do not.
+  const GLenum colour_only[2] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+  const GLenum colour_and_ids[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  if (ids) {
+    const GLint zero[4] = {0, 0, 0, 0};
+    glDrawBuffers(2, colour_and_ids);
+    glClearBufferiv(GL_COLOR, 1, zero);
+  }
 
   // Near objects first (early depth rejection saves shading what they hide).
   if (m.hasWorld() || !m.instances.empty()) {
@@ -1250,6 +1283,7 @@ void Renderer::render(const sim::PinholeCamera& camera, const sim::Lighting& lig
   glDisable(GL_POLYGON_OFFSET_FILL);
   glUseProgram(m.surfaceProgram(kGround, features));
   m.drawRange(m.ground);
+  if (ids) glDrawBuffers(2, colour_only);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(kMarkingOffset[0], kMarkingOffset[1]);
   glDepthFunc(GL_LEQUAL);
@@ -1285,11 +1319,22 @@ void Renderer::render(const sim::PinholeCamera& camera, const sim::Lighting& lig
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
-  bgr.create(h, w, CV_8UC3);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glPixelStorei(GL_PACK_ROW_LENGTH, static_cast<GLint>(bgr.step[0] / bgr.elemSize()));
-  glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, bgr.data);
-  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  // Read as BGRA, the colour buffer's own layout (a plain copy in llvmpipe), and drop alpha on
+  // the CPU: the same bytes as reading GL_BGR, which Mesa packs pixel by pixel.
+  m.readback.create(h, w, CV_8UC4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, m.readback.data);
+  cv::cvtColor(m.readback, bgr, cv::COLOR_BGRA2BGR);
+  if (ids) {
+    ids->create(h, w, CV_32SC1);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glPixelStorei(GL_PACK_ROW_LENGTH, static_cast<GLint>(ids->step[0] / ids->elemSize()));
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_INT, ids->data);
+    glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glDrawBuffers(1, colour_only);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   checkGl("rendering");
 }

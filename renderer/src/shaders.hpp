@@ -331,7 +331,8 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_albedo;
 in float v_across;  // stripe half widths from its centre line (markings)
-out vec4 o_colour;
+layout(location = 0) out vec4 o_colour;
+layout(location = 1) out int o_id;  // the ID buffer of a one-pass render: the road is 0
 void main() {
   vec2 p = v_position.xy + u_noise.xy;
   vec2 dx = dFdx(p), dy = dFdy(p);
@@ -412,6 +413,7 @@ void main() {
   }
 #endif
   o_colour = finish(c, v_position, alpha);
+  o_id = 0;
 }
 )";
 
@@ -423,7 +425,8 @@ in vec3 v_albedo;
 in vec2 v_uv;
 flat in vec4 v_material;
 flat in int v_id;
-out vec4 o_colour;
+layout(location = 0) out vec4 o_colour;
+layout(location = 1) out int o_id;  // the ID buffer of a one-pass render
 #ifdef SIGN
 uniform sampler2DArray u_signs;
 #endif
@@ -488,6 +491,7 @@ void main() {
                fr * skyColour(reflect(-view, nrm)) * (1.0 - interior));
 #endif
   o_colour = finish(c * u_sky_zenith.w, v_position, 1.0);
+  o_id = v_id;
 }
 )";
 

@@ -1096,6 +1096,37 @@ TEST(RendererWorld, MultisampledWorldMatchesSingleSample) {
   EXPECT_GT(sum, 0.0);  // edges are anti-aliased
 }
 
+// renderWithIds() draws both in one pass: byte for byte the frame of render() and the ID
+// buffer of renderIds(), under every lighting preset (shadows, lamps, fog, rain) and with the
+// multisampled target, where it falls back to two passes.
+TEST(RendererWorld, OnePassIdsMatchTheIdPass) {
+  const test::TownScene town = test::townScene(50.0);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  for (const int samples : {1, 4}) {
+    RenderParams p;
+    p.msaa_samples = samples;
+    Renderer r(cam.params(), p);
+    r.setScene(town.net, sim::MarkingStyle{}, 1);
+    r.setWorld(town.scenery, town.signs);
+    for (const auto& name : sim::lightingPresetNames()) {
+      const sim::Lighting light = sim::lightingPreset(name);
+      cv::Mat bgr, ids, bgr1, ids1;
+      r.render(cam, light, town.vehicles, bgr);
+      r.renderIds(cam, town.vehicles, ids);
+      r.renderWithIds(cam, light, town.vehicles, bgr1, ids1);
+      ASSERT_EQ(ids1.type(), CV_32SC1);
+      EXPECT_EQ(cv::norm(bgr, bgr1, cv::NORM_INF), 0.0) << name << ", " << samples << " samples";
+      EXPECT_EQ(cv::countNonZero(ids != ids1), 0) << name << ", " << samples << " samples";
+      EXPECT_GT(cv::countNonZero(ids), 1000) << name;  // objects in view, not an empty buffer
+      // And a plain render() afterwards is unchanged by the second target's state.
+      cv::Mat again;
+      r.render(cam, light, town.vehicles, again);
+      EXPECT_EQ(cv::norm(bgr, again, cv::NORM_INF), 0.0) << name;
+    }
+  }
+}
+
 /// Median render() time of 200 frames of the town scene (20 signs, 30 vehicles, scenery) with
 /// the ego and the traffic moving, per configuration (ADES_RENDER_TIMING=1; skipped otherwise).
 TEST(RendererTiming, MedianOf200Frames) {

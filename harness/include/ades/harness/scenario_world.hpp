@@ -35,6 +35,8 @@ class ScenarioWorld {
   void renderColour(cv::Mat& bgr, const sim::Lighting* light = nullptr);
   /// The ID buffer of the current frame, aligned with the output frame (lens included).
   void renderIds(cv::Mat& ids);
+  /// renderColour() (the scenario's lighting) and renderIds() in one render pass.
+  void renderColourAndIds(cv::Mat& bgr, cv::Mat& ids);
   /// The camera's output stage (noise, blur, vignetting, distortion, JPEG, auto exposure).
   void applyEffects(cv::Mat& bgr);
 

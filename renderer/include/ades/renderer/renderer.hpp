@@ -98,8 +98,15 @@ class Renderer {
   /// surface, encoded by the constants below. Ground truth uses it for visible fractions.
   void renderIds(const sim::PinholeCamera& camera, const std::vector<sim::VehicleState>& vehicles,
                  cv::Mat& ids);
+  /// render() and renderIds() in one pass: the colour pass writes the nearest surface's id into a
+  /// second target as it draws, so the geometry is rasterized once. The same frame and the
+  /// same ID buffer as the two calls (with msaa_samples > 1 it makes the two calls).
+  void renderWithIds(const sim::PinholeCamera& camera, const sim::Lighting& light,
+                     const std::vector<sim::VehicleState>& vehicles, cv::Mat& bgr, cv::Mat& ids);
 
  private:
+  void renderPass(const sim::PinholeCamera& camera, const sim::Lighting& light,
+                  const std::vector<sim::VehicleState>& vehicles, cv::Mat& bgr, cv::Mat* ids);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
