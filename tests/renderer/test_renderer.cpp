@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -1075,19 +1076,25 @@ TEST(RendererWorld, FadedSignsAreLessSaturated) {
 }
 
 // The world renders through the multisampled target too, like the single-sample one.
+// A renderer of the town scene with the given MSAA samples per pixel.
+std::unique_ptr<Renderer> townRenderer(const test::TownScene& town, const sim::PinholeCamera& cam,
+                                       int samples) {
+  RenderParams p;
+  p.msaa_samples = samples;
+  auto r = std::make_unique<Renderer>(cam.params(), p);
+  r->setScene(town.net, sim::MarkingStyle{}, 1);
+  r->setWorld(town.scenery, town.signs);
+  return r;
+}
+
 TEST(RendererWorld, MultisampledWorldMatchesSingleSample) {
   const test::TownScene town = test::townScene(50.0);
   sim::PinholeCamera cam{sim::CameraParams{}};
   cam.setVehiclePose(test::straightRoadPose(50.0));
   cv::Mat one, four;
-  for (const int samples : {1, 4}) {
-    RenderParams p;
-    p.msaa_samples = samples;
-    Renderer r(cam.params(), p);
-    r.setScene(town.net, sim::MarkingStyle{}, 1);
-    r.setWorld(town.scenery, town.signs);
-    r.render(cam, sim::Lighting{}, town.vehicles, samples == 1 ? one : four);
-  }
+  for (const int samples : {1, 4})
+    townRenderer(town, cam, samples)
+        ->render(cam, sim::Lighting{}, town.vehicles, samples == 1 ? one : four);
   double sum = 0;
   for (int row = 0; row < one.rows; ++row)
     for (int col = 0; col < one.cols; ++col)
@@ -1104,24 +1111,20 @@ TEST(RendererWorld, OnePassIdsMatchTheIdPass) {
   sim::PinholeCamera cam{sim::CameraParams{}};
   cam.setVehiclePose(test::straightRoadPose(50.0));
   for (const int samples : {1, 4}) {
-    RenderParams p;
-    p.msaa_samples = samples;
-    Renderer r(cam.params(), p);
-    r.setScene(town.net, sim::MarkingStyle{}, 1);
-    r.setWorld(town.scenery, town.signs);
+    const auto r = townRenderer(town, cam, samples);
     for (const auto& name : sim::lightingPresetNames()) {
       const sim::Lighting light = sim::lightingPreset(name);
       cv::Mat bgr, ids, bgr1, ids1;
-      r.render(cam, light, town.vehicles, bgr);
-      r.renderIds(cam, town.vehicles, ids);
-      r.renderWithIds(cam, light, town.vehicles, bgr1, ids1);
+      r->render(cam, light, town.vehicles, bgr);
+      r->renderIds(cam, town.vehicles, ids);
+      r->renderWithIds(cam, light, town.vehicles, bgr1, ids1);
       ASSERT_EQ(ids1.type(), CV_32SC1);
       EXPECT_EQ(cv::norm(bgr, bgr1, cv::NORM_INF), 0.0) << name << ", " << samples << " samples";
       EXPECT_EQ(cv::countNonZero(ids != ids1), 0) << name << ", " << samples << " samples";
       EXPECT_GT(cv::countNonZero(ids), 1000) << name;  // objects in view, not an empty buffer
       // And a plain render() afterwards is unchanged by the second target's state.
       cv::Mat again;
-      r.render(cam, light, town.vehicles, again);
+      r->render(cam, light, town.vehicles, again);
       EXPECT_EQ(cv::norm(bgr, again, cv::NORM_INF), 0.0) << name;
     }
   }
