@@ -195,6 +195,19 @@ std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, s
           work_dir + "/netconvert.log", out);
       return out;
     }
+
+    case NetworkSpec::Kind::kOpenDrive: {
+      requireFile(spec.opendrive_file, "OpenDRIVE file");
+      const std::string out = prepareOutput(work_dir);
+      // netconvert imports the driving lanes of every road with their widths and geometry; road
+      // ids become edge ids (lanes right of the reference line drive along it, "-ID" the
+      // others). Coordinates stay as written, like the plain XML form's.
+      runTool({"netconvert", "--opendrive-files", spec.opendrive_file, "-o", out, "--seed",
+               std::to_string(seed), "--no-turnarounds", "true", "--offset.disable-normalization",
+               "true"},
+              work_dir + "/netconvert.log", out);
+      return out;
+    }
   }
   throw NetworkBuildError("unknown NetworkSpec kind");
 }

@@ -231,7 +231,8 @@ const std::vector<std::string> kTopKeys = {
     "lighting", "markings", "signs",      "scatter", "traffic", "scenery",
     "tunnels",  "sensor",   "sumo",       "expect",  "methods"};
 const std::vector<std::string> kExpectKeys = {"min", "max"};
-const std::vector<std::string> kNetworkKeys = {"nodes", "edges", "net", "netgenerate", "osm"};
+const std::vector<std::string> kNetworkKeys = {"nodes",       "edges", "net",
+                                               "netgenerate", "osm",   "opendrive"};
 const std::vector<std::string> kNetgenerateKeys = {"type", "options"};
 const std::vector<std::string> kNetgenerateTypes = {"grid", "spider", "rand"};
 const std::vector<std::string> kEgoKeys = {"route",        "depart_speed_mps", "max_speed_mps",
@@ -264,7 +265,7 @@ const std::vector<std::string> kSensorKeys = {"noise_sigma",         "shot_noise
                                               "exposure_time_s",     "vignetting",  "auto_exposure",
                                               "auto_exposure_tau_s", "jpeg_quality"};
 const std::vector<std::string> kSumoKeys = {"step_length_s"};
-const char* const kNetworkForms = "nodes + edges, net, netgenerate, osm";
+const char* const kNetworkForms = "nodes + edges, net, netgenerate, osm, opendrive";
 /// Sign faces, m: 0.6, 0.7 and 0.9 are the Turkish standard sizes; anything in between and a
 /// little beyond is accepted for sweeps.
 const Range kFaceSize{0.3, 1.5};
@@ -300,6 +301,9 @@ NetworkSpec readNetwork(const Reader& rd, const Entry& e) {
   if (form == "osm") {
     net.kind = NetworkSpec::Kind::kOsm;
     net.osm_file = rd.file(m.require("osm"));
+  } else if (form == "opendrive") {
+    net.kind = NetworkSpec::Kind::kOpenDrive;
+    net.opendrive_file = rd.file(m.require("opendrive"));
   } else if (form == "net") {
     net.kind = NetworkSpec::Kind::kNetFile;
     net.net_file = rd.file(m.require("net"));

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -139,6 +141,48 @@ TEST(BuildNetwork, NetgenerateGridLoadsInSumo) {
   }
   EXPECT_EQ(centre, 12);
   EXPECT_EQ(solid, 24);
+}
+
+// The library's hand-written OpenDRIVE road: one road of 500 m (300 m straight, 200 m of arc),
+// one 3.5 m driving lane each way, becomes two opposite edges named after the road.
+TEST(BuildNetwork, OpenDriveRoadThroughNetconvert) {
+  TempDir dir;
+  NetworkSpec spec;
+  spec.kind = NetworkSpec::Kind::kOpenDrive;
+  spec.opendrive_file = std::string(ADES_SCENARIO_DIR) + "/networks/straight_curve.xodr";
+  const std::string out = buildNetwork(spec, dir.path(), 2);
+  ASSERT_TRUE(std::filesystem::is_regular_file(out));
+  SumoOptions o;
+  o.net_file = out;
+  SumoSession sumo(o);
+  const RoadNetwork road = sumo.network();
+  ASSERT_EQ(road.edges.size(), 2u);
+  ASSERT_EQ(road.lanes.size(), 2u);
+  for (const auto& l : road.lanes) {
+    EXPECT_NEAR(l.width_m, 3.5, 1e-6) << l.id;
+    double length = 0.0;
+    for (size_t i = 1; i < l.shape.size(); ++i) length += (l.shape[i] - l.shape[i - 1]).norm();
+    EXPECT_NEAR(length, 500.0, 5.0) << l.id;  // the lane runs 1.75 m off the reference line
+  }
+  const auto forward =
+      std::find_if(road.edges.begin(), road.edges.end(), [](const auto& e) { return e.id == "1"; });
+  ASSERT_NE(forward, road.edges.end());
+  EXPECT_EQ(forward->opposite_edge, "-1");
+  // The arc turns the road left by 200 m / 400 m = 0.5 rad: the forward lane ends heading so.
+  const auto& shape = road.lanes[0].edge_id == "-1" ? road.lanes[0].shape : road.lanes[1].shape;
+  EXPECT_LT(shape.front().x(), 1.0);  // it starts where the reference line starts
+  size_t k = shape.size() - 1;        // a point 5 m or more before the end (vertices may repeat)
+  while (k > 0 && (shape.back() - shape[k]).norm() < 5.0) --k;
+  const auto d = shape.back() - shape[k];
+  EXPECT_NEAR(std::atan2(d.y(), d.x()), 0.5, 0.02);
+}
+
+TEST(BuildNetwork, OpenDriveMissingFile) {
+  TempDir dir;
+  NetworkSpec spec;
+  spec.kind = NetworkSpec::Kind::kOpenDrive;
+  spec.opendrive_file = kNetworks + "nope.xodr";
+  expectContains(buildError(spec, dir.path()), "nope.xodr");
 }
 
 TEST(BuildNetwork, NetgenerateErrorsCarryItsMessage) {

@@ -166,18 +166,21 @@ std::vector<std::string> libraryScenarios() {
 }
 
 TEST(ScenarioLibrary, HoldsTheAgreedScenariosWithinTheTimeBudget) {
-  const std::vector<std::string> expected = {
-      "curve_day",         "dusk", "fog",         "lane_change",  "night",        "osm_town",
-      "overcast",          "rain", "red_clutter", "shadows_noon", "straight_day", "tunnel",
-      "urban_grid_traffic"};
+  const std::vector<std::string> expected = {"curve_day",    "dusk",
+                                             "fog",          "lane_change",
+                                             "night",        "opendrive_curve",
+                                             "osm_town",     "overcast",
+                                             "rain",         "red_clutter",
+                                             "shadows_noon", "straight_day",
+                                             "tunnel",       "urban_grid_traffic"};
   EXPECT_EQ(libraryScenarios(), expected);
-  // The suite drives every scenario fully, at 29.97 frames/s and 5-10 ms a frame: keep the
-  // library to about 6 min of driving (325 s before lane_change's 20 s).
+  // The suite drives every scenario fully with the default methods, at 70-180 frames/s on two
+  // cores: about 6 min of driving is under 2 min of the suite's time.
   double total_s = 0.0;
   for (const std::string& name : libraryScenarios()) {
     total_s += loadScenario(kScenarios + "/" + name + ".yaml").duration_s;
   }
-  EXPECT_LE(total_s, 350.0);
+  EXPECT_LE(total_s, 375.0);
 }
 
 class LibraryFile : public testing::TestWithParam<std::string> {};
@@ -367,6 +370,14 @@ TEST(LoadScenario, OsmNetworkForm) {
   EXPECT_TRUE(sc.network.node_file.empty());
   EXPECT_TRUE(sc.network.net_file.empty());
   EXPECT_EQ(sc.ego.route, std::vector<std::string>{"10"});
+}
+
+TEST(LoadScenario, OpenDriveNetworkForm) {
+  const Scenario sc = loadScenario(kScenarios + "/opendrive_curve.yaml");
+  ASSERT_EQ(sc.network.kind, NetworkSpec::Kind::kOpenDrive);
+  EXPECT_EQ(sc.network.opendrive_file, kScenarios + "/networks/straight_curve.xodr");
+  EXPECT_TRUE(sc.network.osm_file.empty());
+  EXPECT_EQ(sc.ego.route, std::vector<std::string>{"-1"});
 }
 
 TEST(LoadScenario, NetgenerateKeepsOptionsInFileOrder) {
@@ -769,10 +780,12 @@ const std::vector<BadCase> kBadCases = {
     {"two_network_forms", 7, 3, "network.net",
      "only one network form is allowed, but 'nodes' is given too"},
     {"no_network_form", 4, 10, "network",
-     "expected exactly one of: nodes + edges, net, netgenerate, osm"},
+     "expected exactly one of: nodes + edges, net, netgenerate, osm, opendrive"},
     {"osm_missing_file", 5, 8, "network.osm", "file not found: @DATA@/networks/nope.osm"},
     {"osm_and_net", 6, 3, "network.net",
      "only one network form is allowed, but 'osm' is given too"},
+    {"opendrive_missing_file", 5, 14, "network.opendrive",
+     "file not found: @DATA@/networks/nope.xodr"},
     // Documents.
     {"syntax_error", 7, 11, "(syntax)", "illegal map value"},
     {"empty", 1, 1, "(root)", "empty scenario; expected a map with keys: name, seed"},

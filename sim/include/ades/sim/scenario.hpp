@@ -14,7 +14,7 @@
 namespace ades::sim {
 
 struct NetworkSpec {
-  enum class Kind { kNetFile, kPlainXml, kNetgenerate, kOsm };
+  enum class Kind { kNetFile, kPlainXml, kNetgenerate, kOsm, kOpenDrive };
   Kind kind = Kind::kNetFile;
   std::string net_file;          ///< kNetFile: absolute path of a .net.xml
   std::string node_file;         ///< kPlainXml: absolute path of a .nod.xml
@@ -22,7 +22,8 @@ struct NetworkSpec {
   std::string netgenerate_type;  ///< kNetgenerate: "grid", "spider" or "rand"
   /// kNetgenerate: extra options passed as --key value, in file order
   std::vector<std::pair<std::string, std::string>> netgenerate_options;
-  std::string osm_file;  ///< kOsm: absolute path of an OpenStreetMap XML file (.osm)
+  std::string osm_file;        ///< kOsm: absolute path of an OpenStreetMap XML file (.osm)
+  std::string opendrive_file;  ///< kOpenDrive: absolute path of an OpenDRIVE file (.xodr)
 };
 
 /// One commanded ego manoeuvre (`ego.maneuvers[i]`), executed by SumoSession at a fixed time.
