@@ -217,6 +217,65 @@ class Reader {
   fs::path dir_;
 };
 
+/// True when n is a plain YAML number (not a quoted string), stored in out.
+bool plainNumber(const YAML::Node& n, double& out) {
+  return n.IsScalar() && n.Tag() != "!" && YAML::convert<double>::decode(n, out) &&
+         std::isfinite(out);
+}
+
+/// A number in r (a fixed value) or [min, max] with both in r and min <= max.
+UniformRange readRange(const Reader& rd, const Entry& e, const Range& r) {
+  const std::string expected = "expected a number " + r.describe() + " or [min, max] with both " +
+                               r.describe() + " and min <= max";
+  double a = 0.0, b = 0.0;
+  if (e.value.IsScalar()) {
+    if (!plainNumber(e.value, a) || !r.contains(a)) rd.reporter().failValue(e, expected);
+    return UniformRange(a);
+  }
+  const YAML::Node& v = e.value;
+  if (!v.IsSequence() || v.size() != 2 || !plainNumber(v[0], a) || !plainNumber(v[1], b) ||
+      !r.contains(a) || !r.contains(b) || a > b) {
+    rd.reporter().failValue(e, expected);
+  }
+  return UniformRange(a, b);
+}
+
+/// An integer in [lo, hi] (a fixed value) or [min, max] with lo <= min <= max <= hi.
+IntRange readIntRange(const Reader& rd, const Entry& e, int lo, int hi) {
+  const std::string in = "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const std::string expected =
+      "expected an integer " + in + " or [min, max] of integers " + in + " with min <= max";
+  const auto integer = [&](const YAML::Node& n, long long& out) {
+    return n.IsScalar() && n.Tag() != "!" && YAML::convert<long long>::decode(n, out) &&
+           out >= lo && out <= hi;
+  };
+  long long a = 0, b = 0;
+  if (e.value.IsScalar()) {
+    if (!integer(e.value, a)) rd.reporter().failValue(e, expected);
+    return {static_cast<int>(a), static_cast<int>(a)};
+  }
+  const YAML::Node& v = e.value;
+  if (!v.IsSequence() || v.size() != 2 || !integer(v[0], a) || !integer(v[1], b) || a > b) {
+    rd.reporter().failValue(e, expected);
+  }
+  return {static_cast<int>(a), static_cast<int>(b)};
+}
+
+/// [r, g, b] with each in r.
+std::array<double, 3> readTriple(const Reader& rd, const Entry& e, const Range& r) {
+  const std::string expected = "expected [r, g, b] with each " + r.describe();
+  std::array<double, 3> c{};
+  const YAML::Node& v = e.value;
+  bool ok = v.IsSequence() && v.size() == 3;
+  for (size_t k = 0; ok && k < 3; ++k) ok = plainNumber(v[k], c[k]) && r.contains(c[k]);
+  if (!ok) rd.reporter().failValue(e, expected);
+  return c;
+}
+
+Rgb toRgb(const std::array<double, 3>& c) {
+  return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])};
+}
+
 bool isNameChar(char c) {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
          c == '-';
@@ -248,27 +307,42 @@ const std::vector<std::string> kLightingKeys = {"preset",          "sun_elevatio
                                                 "fog_density",     "rain",
                                                 "shadows",         "headlight_intensity",
                                                 "lamp_intensity",  "retroreflection"};
-const std::vector<std::string> kMarkingKeys = {"preset", "line_width_m", "dash_length_m",
-                                               "gap_length_m", "centre_dashed"};
+const std::vector<std::string> kMarkingKeys = {
+    "preset", "line_width_m",  "dash_length_m", "gap_length_m",   "centre_dashed",
+    "wear",   "fade",          "missing",       "patches_per_km", "road_albedo",
+    "colour", "centre_colour", "double_centre", "double_gap_m"};
 const std::vector<std::string> kSignKeys = {
-    "class",          "edge",    "pos_m",       "side", "lateral_offset_m",
-    "mount_height_m", "yaw_deg", "face_size_m", "fade", "tilt_deg"};
+    "class",   "edge",        "pos_m",    "side",     "lateral_offset_m", "mount_height_m",
+    "yaw_deg", "face_size_m", "fade",     "tilt_deg", "hue_shift_deg",    "rim_dark",
+    "grime",   "stickers",    "bend_deg", "retro"};
 const std::vector<std::string> kSides = {"right", "left"};
-const std::vector<std::string> kScatterKeys = {"enabled", "spacing_m", "mix", "face_size_m",
-                                               "left_fraction"};
+const std::vector<std::string> kScatterKeys = {
+    "enabled",        "spacing_m", "mix",      "face_size_m", "left_fraction", "lateral_offset_m",
+    "mount_height_m", "yaw_deg",   "tilt_deg", "fade",        "hue_shift_deg", "rim_dark",
+    "grime",          "bend_deg",  "retro",    "stickers"};
 const std::vector<std::string> kTrafficKeys = {"vehicles_per_km", "truck_fraction", "red_fraction"};
 const std::vector<std::string> kSceneryKeys = {
-    "enabled",        "building_density", "tree_density",      "sidewalks",         "street_lamps",
-    "lamp_spacing_m", "building_colours", "building_height_m", "building_setback_m"};
+    "enabled",        "building_density", "tree_density",      "sidewalks",          "street_lamps",
+    "lamp_spacing_m", "building_colours", "building_height_m", "building_setback_m", "shoulder_m"};
 const std::vector<std::string> kTunnelKeys = {"edge", "start_m", "end_m"};
-const std::vector<std::string> kSensorKeys = {"noise_sigma",         "shot_noise",  "gain",
-                                              "exposure_time_s",     "vignetting",  "auto_exposure",
-                                              "auto_exposure_tau_s", "jpeg_quality"};
+const std::vector<std::string> kSensorKeys = {
+    "noise_sigma",   "shot_noise",          "gain",         "exposure_time_s", "vignetting",
+    "auto_exposure", "auto_exposure_tau_s", "jpeg_quality", "colour_cast",     "saturation",
+    "gamma",         "black_level"};
 const std::vector<std::string> kSumoKeys = {"step_length_s"};
 const char* const kNetworkForms = "nodes + edges, net, netgenerate, osm, opendrive";
 /// Sign faces, m: 0.6, 0.7 and 0.9 are the Turkish standard sizes; anything in between and a
 /// little beyond is accepted for sweeps.
 const Range kFaceSize{0.3, 1.5};
+// Sign wear (SignPlacement and SignScatter share them).
+const Range kFade{0.0, 1.0};
+const Range kTilt{-45.0, 45.0};
+const Range kHueShift{-40.0, 40.0};
+const Range kRimDark{0.0, 1.0};
+const Range kGrime{0.0, 1.0};
+const Range kBend{0.0, 30.0};
+const Range kRetro{0.0, 3.0};
+constexpr int kMaxStickers = 4;
 
 NetworkSpec readNetwork(const Reader& rd, const Entry& e) {
   const Reporter& rep = rd.reporter();
@@ -537,6 +611,26 @@ MarkingStyle readMarkings(const Reader& rd, const Entry& e) {
   }
   if (auto v = m.get("gap_length_m")) s.gap_length_m = rd.number(*v, Range{0.0, 50.0, true, false});
   if (auto v = m.get("centre_dashed")) s.centre_dashed = rd.boolean(*v);
+  const Range unit{0.0, 1.0};
+  if (auto v = m.get("wear")) s.wear = rd.number(*v, unit);
+  if (auto v = m.get("fade")) s.fade = rd.number(*v, unit);
+  if (auto v = m.get("missing")) s.missing = rd.number(*v, unit);
+  if (auto v = m.get("patches_per_km")) s.patches_per_km = rd.number(*v, Range{0.0, 50.0});
+  if (auto v = m.get("road_albedo")) {
+    if (v->value.IsScalar()) {
+      double a = 0.0;
+      if (!plainNumber(v->value, a) || !unit.contains(a)) {
+        rd.reporter().failValue(*v, "expected a number in [0, 1] or [r, g, b] with each in [0, 1]");
+      }
+      s.road_albedo = toRgb({a, a, a});
+    } else {
+      s.road_albedo = toRgb(readTriple(rd, *v, unit));
+    }
+  }
+  if (auto v = m.get("colour")) s.colour = toRgb(readTriple(rd, *v, unit));
+  if (auto v = m.get("centre_colour")) s.centre_colour = toRgb(readTriple(rd, *v, unit));
+  if (auto v = m.get("double_centre")) s.double_centre = rd.boolean(*v);
+  if (auto v = m.get("double_gap_m")) s.double_gap_m = rd.number(*v, Range{0.05, 0.5});
   return s;
 }
 
@@ -591,8 +685,14 @@ std::vector<SignPlacement> readSigns(const Reader& rd, const Entry& e) {
     if (auto v = m.get("mount_height_m")) p.mount_height_m = rd.number(*v, Range{0.5, 6.0});
     if (auto v = m.get("yaw_deg")) p.yaw_deg = rd.number(*v, Range{-90.0, 90.0});
     if (auto v = m.get("face_size_m")) p.face_size_m = rd.number(*v, kFaceSize);
-    if (auto v = m.get("fade")) p.fade = rd.number(*v, Range{0.0, 1.0});
-    if (auto v = m.get("tilt_deg")) p.tilt_deg = rd.number(*v, Range{-45.0, 45.0});
+    if (auto v = m.get("fade")) p.fade = rd.number(*v, kFade);
+    if (auto v = m.get("tilt_deg")) p.tilt_deg = rd.number(*v, kTilt);
+    if (auto v = m.get("hue_shift_deg")) p.hue_shift_deg = rd.number(*v, kHueShift);
+    if (auto v = m.get("rim_dark")) p.rim_dark = rd.number(*v, kRimDark);
+    if (auto v = m.get("grime")) p.grime = rd.number(*v, kGrime);
+    if (auto v = m.get("stickers")) p.stickers = static_cast<int>(rd.integer(*v, 0, kMaxStickers));
+    if (auto v = m.get("bend_deg")) p.bend_deg = rd.number(*v, kBend);
+    if (auto v = m.get("retro")) p.retro = rd.number(*v, kRetro);
     out.push_back(p);
   }
   return out;
@@ -605,8 +705,19 @@ SignScatter readScatter(const Reader& rd, const Entry& e) {
   s.enabled = true;
   if (auto v = m.get("enabled")) s.enabled = rd.boolean(*v);
   if (auto v = m.get("spacing_m")) s.spacing_m = rd.number(*v, Range{10.0, kInf});
-  if (auto v = m.get("face_size_m")) s.face_size_m = rd.number(*v, kFaceSize);
+  if (auto v = m.get("face_size_m")) s.face_size_m = readRange(rd, *v, kFaceSize);
   if (auto v = m.get("left_fraction")) s.left_fraction = rd.number(*v, Range{0.0, 1.0});
+  if (auto v = m.get("lateral_offset_m")) s.lateral_offset_m = readRange(rd, *v, Range{0.0, 10.0});
+  if (auto v = m.get("mount_height_m")) s.mount_height_m = readRange(rd, *v, Range{0.5, 6.0});
+  if (auto v = m.get("yaw_deg")) s.yaw_deg = readRange(rd, *v, Range{-90.0, 90.0});
+  if (auto v = m.get("tilt_deg")) s.tilt_deg = readRange(rd, *v, kTilt);
+  if (auto v = m.get("fade")) s.fade = readRange(rd, *v, kFade);
+  if (auto v = m.get("hue_shift_deg")) s.hue_shift_deg = readRange(rd, *v, kHueShift);
+  if (auto v = m.get("rim_dark")) s.rim_dark = readRange(rd, *v, kRimDark);
+  if (auto v = m.get("grime")) s.grime = readRange(rd, *v, kGrime);
+  if (auto v = m.get("bend_deg")) s.bend_deg = readRange(rd, *v, kBend);
+  if (auto v = m.get("retro")) s.retro = readRange(rd, *v, kRetro);
+  if (auto v = m.get("stickers")) s.stickers = readIntRange(rd, *v, 0, kMaxStickers);
   const std::vector<std::string> families = familyNames();
   if (auto mix = m.get("mix")) {
     if (!mix->value.IsMap()) {
@@ -703,6 +814,7 @@ SceneryParams readScenery(const Reader& rd, const Entry& e) {
   if (auto v = m.get("building_setback_m")) {
     std::tie(p.building_min_setback_m, p.building_max_setback_m) = readInterval(rd, *v, 0.5, 30.0);
   }
+  if (auto v = m.get("shoulder_m")) p.shoulder_m = rd.number(*v, Range{0.0, 4.0});
   return p;
 }
 
@@ -739,6 +851,10 @@ SensorParams readSensor(const Reader& rd, const Entry& e) {
     p.auto_exposure_tau_s = rd.number(*v, Range{0.0, 10.0, true, false});
   }
   if (auto v = m.get("jpeg_quality")) p.jpeg_quality = static_cast<int>(rd.integer(*v, 0, 100));
+  if (auto v = m.get("colour_cast")) p.colour_cast = readTriple(rd, *v, Range{0.5, 2.0});
+  if (auto v = m.get("saturation")) p.saturation = rd.number(*v, Range{0.0, 2.0});
+  if (auto v = m.get("gamma")) p.gamma = rd.number(*v, Range{0.3, 3.0});
+  if (auto v = m.get("black_level")) p.black_level = rd.number(*v, Range{0.0, 40.0});
   return p;
 }
 

@@ -46,4 +46,14 @@ void signFaceAxes(const SignInstance& sign, Eigen::Vector3d& right, Eigen::Vecto
   up = -t * r0 + c * u0;
 }
 
+Eigen::Vector3d signFacePoint(const SignInstance& sign, double x, double y) {
+  Eigen::Vector3d right, up, normal;
+  signFaceAxes(sign, right, up, normal);
+  const double half = sign.bend_rad / 2;
+  // Each half turns about the fold (the up axis through the centre): its edge moves back.
+  const Eigen::Vector3d local =
+      x * std::cos(half) * right + y * up - std::abs(x) * std::sin(half) * normal;
+  return sign.face_centre_m + sign.face_size_m * local;
+}
+
 }  // namespace ades::sim

@@ -49,6 +49,10 @@ constexpr std::uint32_t kStreamScatter = 0x5C47u;
 constexpr std::uint32_t kStreamBuildings = 0xB01Du;
 constexpr std::uint32_t kStreamTrees = 0x72EEu;
 constexpr std::uint32_t kStreamPoles = 0x9013u;
+// Streams of the sign-wear keys, apart from the ones above so that scenarios without those keys
+// place exactly the signs and scenery they always did.
+constexpr std::uint32_t kStreamScatterWear = 0x5C48A3u;   ///< scattered signs' size and wear
+constexpr std::uint32_t kStreamSignWearSeed = 0x3EA21Du;  ///< per-sign grime/sticker seeds
 
 /// Portable uniform draws from std::mt19937 (std:: distributions differ between libraries).
 class Random {
@@ -63,6 +67,11 @@ class Random {
   std::size_t index(std::size_t n) {
     return std::min(n - 1, static_cast<std::size_t>(uniform() * static_cast<double>(n)));
   }
+  double in(const UniformRange& r) { return uniform(r.min, r.max); }
+  int in(const IntRange& r) {
+    return r.min + static_cast<int>(index(static_cast<std::size_t>(r.max - r.min + 1)));
+  }
+  std::uint32_t bits() { return rng_(); }
 
  private:
   std::mt19937 rng_;
@@ -573,23 +582,29 @@ class Clearance {
 /// on which the roadside lies.
 struct Roadside {
   const EdgeGeometry* edge = nullptr;
-  std::vector<Vec3> border;  ///< m, the road's outer edge
-  double outward = -1.0;     ///< -1: the roadside is right of the border, +1: left
+  std::vector<Vec3> border;     ///< m, the road's outer edge (beyond the shoulder, if any)
+  double outward = -1.0;        ///< -1: the roadside is right of the border, +1: left
+  std::vector<Vec3> road_edge;  ///< m, with a shoulder: the carriageway's own edge, else empty
 };
 
 /// Every outer edge once: the right of every edge (both sides of a two-way road) and the left
-/// of one-way edges; the shared centre of a two-way road is not a roadside.
-std::vector<Roadside> roadsides(const RoadNetwork& net) {
+/// of one-way edges; the shared centre of a two-way road is not a roadside. shoulder_m moves
+/// the borders outward (the roadside starts at the shoulder's outer edge); road_edge keeps the
+/// road's own edge.
+std::vector<Roadside> roadsides(const RoadNetwork& net, double shoulder_m) {
   std::vector<Roadside> out;
   for (const EdgeGeometry& e : net.edges) {
     if (e.lanes.empty()) continue;
     const LaneGeometry& l0 = laneOf(net, e, 0);
-    out.push_back({&e, offsetPolyline(l0.shape, -l0.width_m / 2), -1.0});
+    const auto side = [&](const LaneGeometry& l, double outward) {
+      Roadside r{&e, offsetPolyline(l.shape, outward * (l.width_m / 2 + shoulder_m)), outward, {}};
+      if (shoulder_m > 0) r.road_edge = offsetPolyline(l.shape, outward * l.width_m / 2);
+      return r;
+    };
+    out.push_back(side(l0, -1.0));
     const EdgeGeometry* opp = e.opposite_edge.empty() ? nullptr : net.findEdge(e.opposite_edge);
-    if (opp == nullptr || opp->lanes.empty()) {
-      const LaneGeometry& ln = laneOf(net, e, e.lanes.size() - 1);
-      out.push_back({&e, offsetPolyline(ln.shape, ln.width_m / 2), +1.0});
-    }
+    if (opp == nullptr || opp->lanes.empty())
+      out.push_back(side(laneOf(net, e, e.lanes.size() - 1), +1.0));
   }
   return out;
 }
@@ -619,6 +634,47 @@ constexpr std::array<Rgb, 3> kTreeColours = {Rgb{0.20f, 0.34f, 0.14f}, Rgb{0.26f
 constexpr Rgb kLampColour = {0.45f, 0.46f, 0.48f};
 constexpr Rgb kPoleColour = {0.38f, 0.33f, 0.27f};
 
+/// Seed of a sign's grime and sticker patterns, from the scenario seed and its instance id.
+std::uint32_t wearSeed(std::uint32_t seed, int instance_id) {
+  std::seed_seq seq{seed, kStreamSignWearSeed, static_cast<std::uint32_t>(instance_id)};
+  std::array<std::uint32_t, 1> out{};
+  seq.generate(out.begin(), out.end());
+  return out[0];
+}
+
+/// A scattered sign's size and wear, drawn from kStreamScatterWear.
+struct ScatterLook {
+  double face_size_m = 0.7, tilt_deg = 0, fade = 0, hue_shift_deg = 0, rim_dark = 0, grime = 0,
+         bend_deg = 0, retro = 1;
+  int stickers = 0;
+  void applyTo(SignInstance& s) const {
+    s.face_size_m = face_size_m;
+    s.tilt_rad = tilt_deg * kPi / 180.0;
+    s.fade = fade;
+    s.bend_rad = bend_deg * kPi / 180.0;
+    s.retro = retro;
+    s.wear.hue_shift_deg = hue_shift_deg;
+    s.wear.rim_dark = rim_dark;
+    s.wear.grime = grime;
+    s.wear.stickers = stickers;
+  }
+};
+
+/// Every draw is made for every candidate sign, kept or not, in a fixed order.
+ScatterLook drawLook(Random& rng, const SignScatter& sct) {
+  ScatterLook l;
+  l.face_size_m = rng.in(sct.face_size_m);
+  l.tilt_deg = rng.in(sct.tilt_deg);
+  l.fade = rng.in(sct.fade);
+  l.hue_shift_deg = rng.in(sct.hue_shift_deg);
+  l.rim_dark = rng.in(sct.rim_dark);
+  l.grime = rng.in(sct.grime);
+  l.bend_deg = rng.in(sct.bend_deg);
+  l.retro = rng.in(sct.retro);
+  l.stickers = rng.in(sct.stickers);
+  return l;
+}
+
 /// Road height near a point of a roadside.
 double groundZ(const Station& st) {
   return st.point.z();
@@ -636,10 +692,13 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
     SignInstance s;
     s.instance_id = static_cast<int>(out.size()) + 1;
     s.class_id = class_id;
-    s.face_centre_m = left ? cs.at(cs.left_m + lateral_m) : cs.at(cs.right_m - lateral_m);
+    // lateral_m is measured from the shoulder's outer edge (the curb line).
+    const double out_m = sc.scenery.shoulder_m + lateral_m;
+    s.face_centre_m = left ? cs.at(cs.left_m + out_m) : cs.at(cs.right_m - out_m);
     s.face_centre_m.z() += height_m;
     s.facing_rad = std::remainder(cs.heading() + kPi + yaw_rad, 2 * kPi);
     s.edge_id = e.id;
+    s.wear.seed = wearSeed(sc.seed, s.instance_id);
     return s;
   };
 
@@ -662,6 +721,12 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
     s.face_size_m = p.face_size_m;
     s.fade = p.fade;
     s.tilt_rad = p.tilt_deg * kPi / 180.0;
+    s.bend_rad = p.bend_deg * kPi / 180.0;
+    s.retro = p.retro;
+    s.wear.hue_shift_deg = p.hue_shift_deg;
+    s.wear.rim_dark = p.rim_dark;
+    s.wear.grime = p.grime;
+    s.wear.stickers = p.stickers;
     out.push_back(s);
   }
 
@@ -702,6 +767,7 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
   const Clearance clear(net, {}, tunnels);
 
   Random rng(sc.seed, kStreamScatter);
+  Random wear_rng(sc.seed, kStreamScatterWear);
   double ahead = sct.spacing_m * rng.uniform(0.6, 1.4);  // distance to the next sign
   for (std::size_t k = 0; k < sc.ego.route.size(); ++k) {
     const EdgeGeometry* e = net.findEdge(sc.ego.route[k]);
@@ -716,9 +782,10 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
       // rest.
       const double r = rng.uniform(0.0, total);
       const bool left = rng.chance(sct.left_fraction);
-      const double lateral = rng.uniform(0.5, 1.5);
-      const double height = rng.uniform(2.0, 2.6);
-      const double yaw = rng.uniform(-5.0, 5.0) * kPi / 180.0;
+      const double lateral = rng.in(sct.lateral_offset_m);
+      const double height = rng.in(sct.mount_height_m);
+      const double yaw = rng.in(sct.yaw_deg) * kPi / 180.0;
+      const ScatterLook look = drawLook(wear_rng, sct);
       int class_id = weights.back().first;
       double acc = 0.0;
       for (const auto& [id, w] : weights) {
@@ -729,7 +796,7 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
         }
       }
       SignInstance sign = make(*e, path, s, left, lateral, height, yaw, class_id);
-      sign.face_size_m = sct.face_size_m;
+      look.applyTo(sign);
       const Footprint post =
           Footprint::orientedBox(sign.face_centre_m.head<2>(), sign.facing_rad, 0.1, 0.1);
       if (clear.clearOfLanes(post, 0.3) && clear.clearOfTunnels(post, 1.0)) {
@@ -744,13 +811,22 @@ std::vector<SignInstance> placeSigns(const RoadNetwork& net, const Scenario& sc)
 
 namespace {
 
-/// Curbs and sidewalks of one kind along one roadside: quads between its stations, kept in runs
-/// of quads that stay off every lane, junction and (sidewalks only) tunnel.
+/// Where a strip lies across a roadside: m outward from the stations, its height, and whether
+/// it is cut inside tunnels.
+struct StripBand {
+  double inner_m = 0.0;
+  double outer_m = 0.0;
+  double height_m = 0.12;
+  bool avoid_tunnels = false;
+};
+
+/// A strip of one kind along one roadside: quads between its stations, kept in runs of quads
+/// that stay off every lane, junction and (band.avoid_tunnels) tunnel.
 void addStripsAlong(const Roadside& side, const std::vector<Station>& st, RoadsideStrip::Kind kind,
-                    const Clearance& clear, std::vector<RoadsideStrip>& out) {
-  const bool curb = kind == RoadsideStrip::Kind::kCurb;
-  const double inner = curb ? 0.0 : kCurbWidth_m;
-  const double outer = curb ? kCurbWidth_m : kVerge_m;
+                    const StripBand& band, const Clearance& clear,
+                    std::vector<RoadsideStrip>& out) {
+  const double inner = band.inner_m;
+  const double outer = band.outer_m;
   std::vector<Vec3> a, b;  // inner and outer borders
   for (const Station& s : st) {
     const Vec2 o = outwardAt(side, s.tangent);
@@ -762,6 +838,7 @@ void addStripsAlong(const Roadside& side, const std::vector<Station>& st, Roadsi
   }
   RoadsideStrip strip;
   strip.kind = kind;
+  strip.height_m = band.height_m;
   const auto flush = [&]() {
     if (strip.left_m.size() >= 2) out.push_back(strip);
     strip.left_m.clear();
@@ -775,7 +852,7 @@ void addStripsAlong(const Roadside& side, const std::vector<Station>& st, Roadsi
     // shrunk a little.
     const Footprint inner_quad = quad.shrunk(0.98);
     const bool ok = clear.clearOfLanes(quad, -1e-6) && clear.clearOfJunctions(inner_quad, 0.0) &&
-                    (curb || clear.clearOfTunnels(inner_quad, 0.0));
+                    (!band.avoid_tunnels || clear.clearOfTunnels(inner_quad, 0.0));
     if (!ok) {
       flush();
       continue;
@@ -796,14 +873,26 @@ void addStripsAlong(const Roadside& side, const std::vector<Station>& st, Roadsi
   flush();
 }
 
+/// Asphalt shoulders: per roadside, quads from the road's own edge out to the shifted border,
+/// in runs that stay off every other lane and junction (tunnels keep theirs: it is road).
+void addShoulders(const std::vector<Roadside>& sides, double shoulder_m, const Clearance& clear,
+                  std::vector<RoadsideStrip>& out) {
+  for (const Roadside& side : sides) {
+    const std::vector<Station> st = Path(side.road_edge).resample(kStationStep_m);
+    addStripsAlong(side, st, RoadsideStrip::Kind::kSidewalk, {0.0, shoulder_m, 0.0, false}, clear,
+                   out);
+  }
+}
+
 /// Curbs and sidewalks along every roadside: per roadside, its curbs, then its sidewalks.
 void addRoadsideStrips(const std::vector<Roadside>& sides, const Clearance& clear,
                        std::vector<RoadsideStrip>& out) {
   for (const Roadside& side : sides) {
     const std::vector<Station> st = Path(side.border).resample(kStationStep_m);
-    for (const auto kind : {RoadsideStrip::Kind::kCurb, RoadsideStrip::Kind::kSidewalk}) {
-      addStripsAlong(side, st, kind, clear, out);
-    }
+    addStripsAlong(side, st, RoadsideStrip::Kind::kCurb, {0.0, kCurbWidth_m, 0.12, false}, clear,
+                   out);
+    addStripsAlong(side, st, RoadsideStrip::Kind::kSidewalk, {kCurbWidth_m, kVerge_m, 0.12, true},
+                   clear, out);
   }
 }
 
@@ -843,7 +932,7 @@ void addStreetLamps(const RoadNetwork& net, const SceneryParams& p, Clearance& c
         const double s = (k + 0.5) * p.lamp_spacing_m + shift;
         if (s < 0.0 || s > path.length()) continue;
         const CrossSection cs = crossSection(net, e, path, s);
-        const double off = kCurbWidth_m + 0.5;
+        const double off = p.shoulder_m + kCurbWidth_m + 0.5;
         SceneryObject lamp;
         lamp.kind = SceneryObject::Kind::kStreetLamp;
         lamp.base_m = far_side ? cs.at(cs.left_m + off) : cs.at(cs.right_m - off);
@@ -962,7 +1051,8 @@ Scenery generateScenery(const RoadNetwork& net, const Scenario& sc,
   // Each kind keeps clear of the objects placed before it: the order below is part of the
   // output, as are the separate random streams of poles, buildings and trees.
   Clearance clear(net, signs, out.tunnels);
-  const std::vector<Roadside> sides = roadsides(net);
+  const std::vector<Roadside> sides = roadsides(net, p.shoulder_m);
+  if (p.shoulder_m > 0) addShoulders(sides, p.shoulder_m, clear, out.shoulders);
   if (p.sidewalks) addRoadsideStrips(sides, clear, out.strips);
   if (p.street_lamps) addStreetLamps(net, p, clear, out.objects);
   addPoles(sides, sc.seed, clear, out.objects);

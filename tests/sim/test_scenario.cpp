@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ades/sim/sign_catalog.hpp"
@@ -325,7 +327,8 @@ TEST(LoadScenario, EveryKeyGiven) {
   const std::vector<std::pair<std::string, double>> mix = {
       {"warning", 2.0}, {"speed_limit_50", 0.5}, {"informational", 0.0}};
   EXPECT_EQ(sc.scatter.mix, mix);
-  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m, 0.6);
+  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m.min, 0.6);
+  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m.max, 0.6);
   EXPECT_DOUBLE_EQ(sc.scatter.left_fraction, 0.25);
 
   EXPECT_DOUBLE_EQ(sc.traffic.vehicles_per_km, 12.0);
@@ -530,7 +533,8 @@ TEST(LoadScenario, ScatterWithoutMixWeighsTheFourFamiliesEqually) {
   const std::vector<std::pair<std::string, double>> mix = {
       {"warning", 1.0}, {"prohibition", 1.0}, {"regulatory", 1.0}, {"informational", 1.0}};
   EXPECT_EQ(sc.scatter.mix, mix);
-  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m, 0.7);
+  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m.min, 0.7);
+  EXPECT_DOUBLE_EQ(sc.scatter.face_size_m.max, 0.7);
   EXPECT_DOUBLE_EQ(sc.scatter.left_fraction, 0.0);
 }
 
@@ -1151,6 +1155,241 @@ TEST(MarkingPreset, UnknownNameListsTheValidOnes) {
     }
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Wear, sensor colour and shoulder keys
+
+/// Head of a small scenario: five lines, so a snippet starts on line 6.
+std::string wearHead() {
+  return "name: w\nseed: 3\nduration_s: 5\nnetwork: {net: " + kData +
+         "/networks/tiny.net.xml}\nego: {route: [E0]}\n";
+}
+
+TEST(LoadScenario, WearKeysAreReadWithTheirValues) {
+  const std::string path = writeTemp(
+      "wear_all.yaml",
+      wearHead() +
+          "signs:\n  - {class: stop, edge: E0, pos_m: 5, hue_shift_deg: -12.5, rim_dark: 0.6,"
+          " grime: 0.3, stickers: 2, bend_deg: 20, retro: 2.5, fade: 0.4}\n"
+          "scatter: {face_size_m: [0.6, 0.9], lateral_offset_m: 2, mount_height_m: [1.5, 3],"
+          " yaw_deg: [-10, 10], tilt_deg: [-3, 3], fade: [0, 0.5], hue_shift_deg: [-20, 30],"
+          " rim_dark: [0.1, 1], grime: 0.2, bend_deg: [0, 15], retro: [0.5, 2], stickers: [0, 3]}\n"
+          "markings: {preset: yellow_centre, wear: 0.4, fade: 0.3, missing: 0.2,"
+          " patches_per_km: 12, road_albedo: [0.2, 0.21, 0.22], colour: [0.7, 0.7, 0.6],"
+          " double_centre: true, double_gap_m: 0.2}\n"
+          "sensor: {colour_cast: [1.1, 1, 0.8], saturation: 0.7, gamma: 1.4, black_level: 12}\n"
+          "scenery: {shoulder_m: 1.5}\n");
+  const Scenario sc = loadScenario(path);
+  const SignPlacement& p = sc.signs.at(0);
+  EXPECT_DOUBLE_EQ(p.hue_shift_deg, -12.5);
+  EXPECT_DOUBLE_EQ(p.rim_dark, 0.6);
+  EXPECT_DOUBLE_EQ(p.grime, 0.3);
+  EXPECT_EQ(p.stickers, 2);
+  EXPECT_DOUBLE_EQ(p.bend_deg, 20.0);
+  EXPECT_DOUBLE_EQ(p.retro, 2.5);
+  EXPECT_DOUBLE_EQ(p.fade, 0.4);
+  const SignScatter& s = sc.scatter;
+  EXPECT_DOUBLE_EQ(s.face_size_m.min, 0.6);
+  EXPECT_DOUBLE_EQ(s.face_size_m.max, 0.9);
+  EXPECT_DOUBLE_EQ(s.lateral_offset_m.min, 2.0);  // a number: fixed
+  EXPECT_DOUBLE_EQ(s.lateral_offset_m.max, 2.0);
+  EXPECT_DOUBLE_EQ(s.mount_height_m.max, 3.0);
+  EXPECT_DOUBLE_EQ(s.yaw_deg.min, -10.0);
+  EXPECT_DOUBLE_EQ(s.tilt_deg.max, 3.0);
+  EXPECT_DOUBLE_EQ(s.fade.max, 0.5);
+  EXPECT_DOUBLE_EQ(s.hue_shift_deg.min, -20.0);
+  EXPECT_DOUBLE_EQ(s.rim_dark.min, 0.1);
+  EXPECT_DOUBLE_EQ(s.grime.min, 0.2);
+  EXPECT_DOUBLE_EQ(s.grime.max, 0.2);
+  EXPECT_DOUBLE_EQ(s.bend_deg.max, 15.0);
+  EXPECT_DOUBLE_EQ(s.retro.min, 0.5);
+  EXPECT_EQ(s.stickers.min, 0);
+  EXPECT_EQ(s.stickers.max, 3);
+  const MarkingStyle& m = sc.markings;
+  EXPECT_DOUBLE_EQ(m.wear, 0.4);
+  EXPECT_DOUBLE_EQ(m.fade, 0.3);
+  EXPECT_DOUBLE_EQ(m.missing, 0.2);
+  EXPECT_DOUBLE_EQ(m.patches_per_km, 12.0);
+  ASSERT_TRUE(m.road_albedo.has_value());
+  EXPECT_TRUE(sameRgb(*m.road_albedo, Rgb{0.2f, 0.21f, 0.22f}));
+  EXPECT_TRUE(sameRgb(m.colour, Rgb{0.7f, 0.7f, 0.6f}));
+  // The preset's centre colour stays unless centre_colour is given.
+  EXPECT_TRUE(sameRgb(m.centre_colour, markingPreset("yellow_centre").centre_colour));
+  EXPECT_TRUE(m.double_centre);
+  EXPECT_DOUBLE_EQ(m.double_gap_m, 0.2);
+  EXPECT_DOUBLE_EQ(sc.sensor.colour_cast[0], 1.1);
+  EXPECT_DOUBLE_EQ(sc.sensor.colour_cast[2], 0.8);
+  EXPECT_DOUBLE_EQ(sc.sensor.saturation, 0.7);
+  EXPECT_DOUBLE_EQ(sc.sensor.gamma, 1.4);
+  EXPECT_DOUBLE_EQ(sc.sensor.black_level, 12.0);
+  EXPECT_DOUBLE_EQ(sc.scenery.shoulder_m, 1.5);
+}
+
+TEST(LoadScenario, WearKeysDefaultToTodaysLook) {
+  const Scenario sc = loadScenario(writeTemp(
+      "wear_none.yaml", wearHead() + "signs: [{class: stop, edge: E0, pos_m: 5}]\nscatter: {}\n"
+                                     "markings: {preset: standard}\nsensor: {}\n"));
+  const SignPlacement& p = sc.signs.at(0);
+  EXPECT_EQ(p.hue_shift_deg, 0.0);
+  EXPECT_EQ(p.rim_dark, 0.0);
+  EXPECT_EQ(p.grime, 0.0);
+  EXPECT_EQ(p.stickers, 0);
+  EXPECT_EQ(p.bend_deg, 0.0);
+  EXPECT_EQ(p.retro, 1.0);
+  const SignScatter& s = sc.scatter;
+  const auto range = [](const UniformRange& r) { return std::make_pair(r.min, r.max); };
+  EXPECT_EQ(range(s.face_size_m), std::make_pair(0.7, 0.7));
+  EXPECT_EQ(range(s.lateral_offset_m), std::make_pair(0.5, 1.5));
+  EXPECT_EQ(range(s.mount_height_m), std::make_pair(2.0, 2.6));
+  EXPECT_EQ(range(s.yaw_deg), std::make_pair(-5.0, 5.0));
+  for (const UniformRange* r :
+       {&s.tilt_deg, &s.fade, &s.hue_shift_deg, &s.rim_dark, &s.grime, &s.bend_deg}) {
+    EXPECT_EQ(range(*r), std::make_pair(0.0, 0.0));
+  }
+  EXPECT_EQ(range(s.retro), std::make_pair(1.0, 1.0));
+  EXPECT_EQ(s.stickers.min, 0);
+  EXPECT_EQ(s.stickers.max, 0);
+  const MarkingStyle& m = sc.markings;
+  EXPECT_EQ(m.wear, 0.0);
+  EXPECT_EQ(m.fade, 0.0);
+  EXPECT_EQ(m.missing, 0.0);
+  EXPECT_EQ(m.patches_per_km, 0.0);
+  EXPECT_FALSE(m.road_albedo.has_value());
+  EXPECT_FALSE(m.double_centre);
+  EXPECT_EQ(sc.sensor.colour_cast, (std::array<double, 3>{1.0, 1.0, 1.0}));
+  EXPECT_EQ(sc.sensor.saturation, 1.0);
+  EXPECT_EQ(sc.sensor.gamma, 1.0);
+  EXPECT_EQ(sc.sensor.black_level, 0.0);
+  EXPECT_EQ(sc.scenery.shoulder_m, 0.0);
+}
+
+TEST(LoadScenario, WearKeyBoundariesAreAccepted) {
+  const Scenario lo = loadScenario(writeTemp(
+      "wear_lo.yaml",
+      wearHead() +
+          "signs: [{class: stop, edge: E0, pos_m: 5, hue_shift_deg: -40, rim_dark: 0, grime: 0,"
+          " stickers: 0, bend_deg: 0, retro: 0}]\n"
+          "scatter: {stickers: 4, retro: [0, 3], hue_shift_deg: [-40, 40]}\n"
+          "markings: {road_albedo: 0, double_gap_m: 0.05, patches_per_km: 0}\n"
+          "sensor: {colour_cast: [0.5, 0.5, 0.5], saturation: 0, gamma: 0.3, black_level: 0}\n"
+          "scenery: {shoulder_m: 0}\n"));
+  EXPECT_EQ(lo.signs.at(0).hue_shift_deg, -40.0);
+  EXPECT_EQ(lo.signs.at(0).retro, 0.0);
+  EXPECT_EQ(lo.scatter.stickers.min, 4);
+  EXPECT_EQ(lo.scatter.retro.max, 3.0);
+  EXPECT_TRUE(sameRgb(*lo.markings.road_albedo, Rgb{0.0f, 0.0f, 0.0f}));
+  EXPECT_EQ(lo.markings.double_gap_m, 0.05);
+  EXPECT_EQ(lo.sensor.gamma, 0.3);
+  const Scenario hi = loadScenario(writeTemp(
+      "wear_hi.yaml",
+      wearHead() +
+          "signs: [{class: stop, edge: E0, pos_m: 5, hue_shift_deg: 40, rim_dark: 1, grime: 1,"
+          " stickers: 4, bend_deg: 30, retro: 3}]\n"
+          "markings: {wear: 1, fade: 1, missing: 1, patches_per_km: 50, road_albedo: 1,"
+          " double_gap_m: 0.5, centre_colour: [1, 1, 1]}\n"
+          "sensor: {colour_cast: [2, 2, 2], saturation: 2, gamma: 3, black_level: 40}\n"
+          "scenery: {shoulder_m: 4}\n"));
+  EXPECT_EQ(hi.signs.at(0).bend_deg, 30.0);
+  EXPECT_EQ(hi.signs.at(0).stickers, 4);
+  EXPECT_EQ(hi.markings.missing, 1.0);
+  EXPECT_TRUE(sameRgb(*hi.markings.road_albedo, Rgb{1.0f, 1.0f, 1.0f}));
+  EXPECT_EQ(hi.sensor.black_level, 40.0);
+  EXPECT_EQ(hi.scenery.shoulder_m, 4.0);
+}
+
+/// A snippet (from line 6 of a file) that must be rejected at line:column, field, message.
+struct WearBadCase {
+  std::string name;
+  std::string snippet;
+  int line;
+  int column;
+  std::string field;
+  std::string message;
+};
+
+std::ostream& operator<<(std::ostream& os, const WearBadCase& c) {
+  return os << c.name;
+}
+
+class WearKeyError : public testing::TestWithParam<WearBadCase> {};
+
+TEST_P(WearKeyError, IsReportedAtTheValue) {
+  const WearBadCase& c = GetParam();
+  const std::string path = writeTemp("wear_bad_" + c.name + ".yaml", wearHead() + c.snippet);
+  const ScenarioError e = loadError(path);
+  const std::string prefix =
+      path + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": " + c.field + ": ";
+  const std::string what = e.what();
+  EXPECT_EQ(what.rfind(prefix, 0), 0u) << what << "\n  expected prefix: " << prefix;
+  EXPECT_NE(what.find(c.message), std::string::npos) << what << "\n  lacks: " << c.message;
+}
+
+const std::string kSign =
+    "signs:\n  - {class: stop, edge: E0, pos_m: 5, ";  // a key after it at column 39
+const std::vector<WearBadCase> kWearBadCases = {
+    {"hue_high", kSign + "hue_shift_deg: 41}\n", 7, 54, "signs[0].hue_shift_deg",
+     "expected a number in [-40, 40]"},
+    {"rim_dark_neg", kSign + "rim_dark: -0.1}\n", 7, 49, "signs[0].rim_dark",
+     "expected a number in [0, 1]"},
+    {"grime_string", kSign + "grime: \"0.5\"}\n", 7, 46, "signs[0].grime",
+     "expected a number in [0, 1]"},
+    {"stickers_five", kSign + "stickers: 5}\n", 7, 49, "signs[0].stickers",
+     "expected an integer in [0, 4]"},
+    {"stickers_fraction", kSign + "stickers: 1.5}\n", 7, 49, "signs[0].stickers",
+     "expected an integer in [0, 4]"},
+    {"bend_high", kSign + "bend_deg: 31}\n", 7, 49, "signs[0].bend_deg",
+     "expected a number in [0, 30]"},
+    {"retro_high", kSign + "retro: 3.5}\n", 7, 46, "signs[0].retro", "expected a number in [0, 3]"},
+    {"sign_unknown_wear_key", kSign + "rust: 1}\n", 7, 39, "signs[0].rust",
+     "unknown key 'rust'; expected one of: class, edge"},
+    {"scatter_min_above_max", "scatter:\n  rim_dark: [0.8, 0.2]\n", 7, 13, "scatter.rim_dark",
+     "expected a number in [0, 1] or [min, max] with both in [0, 1] and min <= max"},
+    {"scatter_range_out", "scatter:\n  face_size_m: [0.2, 0.9]\n", 7, 16, "scatter.face_size_m",
+     "expected a number in [0.3, 1.5] or [min, max]"},
+    {"scatter_three_numbers", "scatter:\n  yaw_deg: [1, 2, 3]\n", 7, 12, "scatter.yaw_deg",
+     "or [min, max] with both in [-90, 90]"},
+    {"scatter_stickers_range", "scatter:\n  stickers: [1, 5]\n", 7, 13, "scatter.stickers",
+     "expected an integer in [0, 4] or [min, max] of integers in [0, 4] with min <= max"},
+    {"scatter_stickers_reversed", "scatter:\n  stickers: [3, 1]\n", 7, 13, "scatter.stickers",
+     "with min <= max"},
+    {"scatter_retro_map", "scatter:\n  retro: {min: 1}\n", 7, 10, "scatter.retro",
+     "expected a number in [0, 3] or [min, max]"},
+    {"markings_wear", "markings:\n  wear: 1.5\n", 7, 9, "markings.wear",
+     "expected a number in [0, 1]"},
+    {"markings_fade", "markings:\n  fade: -1\n", 7, 9, "markings.fade",
+     "expected a number in [0, 1]"},
+    {"markings_missing", "markings:\n  missing: 2\n", 7, 12, "markings.missing",
+     "expected a number in [0, 1]"},
+    {"markings_patches", "markings:\n  patches_per_km: 51\n", 7, 19, "markings.patches_per_km",
+     "expected a number in [0, 50]"},
+    {"markings_road_albedo", "markings:\n  road_albedo: [0.1, 0.2]\n", 7, 16,
+     "markings.road_albedo", "expected [r, g, b] with each in [0, 1]"},
+    {"markings_road_albedo_high", "markings:\n  road_albedo: 1.2\n", 7, 16, "markings.road_albedo",
+     "expected a number in [0, 1] or [r, g, b] with each in [0, 1]"},
+    {"markings_colour", "markings:\n  colour: [1, 1, 1.1]\n", 7, 11, "markings.colour",
+     "expected [r, g, b] with each in [0, 1]"},
+    {"markings_centre_colour", "markings:\n  centre_colour: white\n", 7, 18,
+     "markings.centre_colour", "expected [r, g, b] with each in [0, 1]"},
+    {"markings_double", "markings:\n  double_centre: 2\n", 7, 18, "markings.double_centre",
+     "expected a boolean"},
+    {"markings_gap", "markings:\n  double_gap_m: 0.01\n", 7, 17, "markings.double_gap_m",
+     "expected a number in [0.05, 0.5]"},
+    {"sensor_cast", "sensor:\n  colour_cast: [1, 2.5, 1]\n", 7, 16, "sensor.colour_cast",
+     "expected [r, g, b] with each in [0.5, 2]"},
+    {"sensor_saturation", "sensor:\n  saturation: 2.1\n", 7, 15, "sensor.saturation",
+     "expected a number in [0, 2]"},
+    {"sensor_gamma", "sensor:\n  gamma: 0.2\n", 7, 10, "sensor.gamma",
+     "expected a number in [0.3, 3]"},
+    {"sensor_black", "sensor:\n  black_level: 41\n", 7, 16, "sensor.black_level",
+     "expected a number in [0, 40]"},
+    {"scenery_shoulder", "scenery:\n  shoulder_m: 4.5\n", 7, 15, "scenery.shoulder_m",
+     "expected a number in [0, 4]"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Snippets, WearKeyError, testing::ValuesIn(kWearBadCases),
+                         [](const testing::TestParamInfo<WearBadCase>& info) {
+                           return info.param.name;
+                         });
 
 }  // namespace
 }  // namespace ades::sim

@@ -984,6 +984,179 @@ std::string fingerprint(const Scenery& s) {
          " tunnels=" + std::to_string(s.tunnels.size()) + " hash=" + hex;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Sign wear, scattered ranges and shoulders
+
+TEST(PlaceSigns, WearKeysAreCarriedToTheInstance) {
+  const RoadNetwork net = straightRoad();
+  Scenario sc = baseScenario();
+  SignPlacement p = placement("stop", "E0", 100.0);
+  p.hue_shift_deg = -20.0;
+  p.rim_dark = 0.7;
+  p.grime = 0.4;
+  p.stickers = 3;
+  p.bend_deg = 24.0;
+  p.retro = 2.0;
+  sc.signs = {p, placement("stop", "E0", 200.0)};
+  const auto signs = placeSigns(net, sc);
+  const SignInstance& s = signs.at(0);
+  EXPECT_DOUBLE_EQ(s.wear.hue_shift_deg, -20.0);
+  EXPECT_DOUBLE_EQ(s.wear.rim_dark, 0.7);
+  EXPECT_DOUBLE_EQ(s.wear.grime, 0.4);
+  EXPECT_EQ(s.wear.stickers, 3);
+  EXPECT_NEAR(s.bend_rad, 24.0 * kPi / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.retro, 2.0);
+  EXPECT_TRUE(s.wear.any());
+  // The second sign keeps today's look; seeds differ by sign and follow the scenario seed.
+  EXPECT_FALSE(signs.at(1).wear.any());
+  EXPECT_DOUBLE_EQ(signs.at(1).retro, 1.0);
+  EXPECT_DOUBLE_EQ(signs.at(1).bend_rad, 0.0);
+  EXPECT_NE(s.wear.seed, signs.at(1).wear.seed);
+  EXPECT_EQ(placeSigns(net, sc).at(0).wear.seed, s.wear.seed);
+  sc.seed += 1;
+  EXPECT_NE(placeSigns(net, sc).at(0).wear.seed, s.wear.seed);
+}
+
+TEST(SignFacePoint, FlatFaceIsTheAxesAndABentFaceFoldsBack) {
+  SignInstance s;
+  s.face_centre_m = Vec3(10, -4, 2.2);
+  s.facing_rad = kPi;  // looking toward -x
+  s.face_size_m = 0.8;
+  Vec3 right, up, normal;
+  signFaceAxes(s, right, up, normal);
+  EXPECT_LT(
+      (signFacePoint(s, 0.5, 0.25) - (s.face_centre_m + 0.8 * (0.5 * right + 0.25 * up))).norm(),
+      1e-12);
+  s.bend_rad = 30.0 * kPi / 180.0;
+  const double h = 15.0 * kPi / 180.0;
+  for (const double x : {-0.5, 0.5}) {
+    const Vec3 d = (signFacePoint(s, x, 0.25) - s.face_centre_m) / 0.8;
+    EXPECT_NEAR(d.dot(right), x * std::cos(h), 1e-12);
+    EXPECT_NEAR(d.dot(up), 0.25, 1e-12);
+    EXPECT_NEAR(d.dot(normal), -0.5 * std::sin(h), 1e-12);  // both edges move back
+  }
+  EXPECT_LT((signFacePoint(s, 0.0, 0.3) - (s.face_centre_m + 0.8 * 0.3 * up)).norm(), 1e-12);
+}
+
+TEST(Scatter, WearRangesAreDrawnPerSignWithoutMovingThePlacement) {
+  const RoadNetwork net = straightRoad(5000.0);
+  const Scenario plain = scatterScenario(25.0);
+  Scenario worn = plain;
+  SignScatter& w = worn.scatter;
+  w.face_size_m = {0.6, 0.9};
+  w.tilt_deg = {-4.0, 4.0};
+  w.fade = {0.0, 0.5};
+  w.hue_shift_deg = {-30.0, 30.0};
+  w.rim_dark = {0.2, 1.0};
+  w.grime = {0.0, 0.6};
+  w.bend_deg = {0.0, 20.0};
+  w.retro = {0.5, 2.0};
+  w.stickers = {1, 3};
+  const auto a = placeSigns(net, plain);
+  const auto b = placeSigns(net, worn);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 150u);
+  std::set<int> stickers;
+  double hue_lo = 1e9, hue_hi = -1e9;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    // The wear stream is separate: classes, positions, heights and facings do not move.
+    EXPECT_EQ(a[i].class_id, b[i].class_id);
+    EXPECT_EQ(a[i].face_centre_m, b[i].face_centre_m);
+    EXPECT_EQ(a[i].facing_rad, b[i].facing_rad);
+    EXPECT_EQ(a[i].face_size_m, 0.7);
+    EXPECT_FALSE(a[i].wear.any());
+    EXPECT_EQ(a[i].retro, 1.0);
+    const SignInstance& s = b[i];
+    EXPECT_GE(s.face_size_m, 0.6);
+    EXPECT_LE(s.face_size_m, 0.9);
+    EXPECT_LE(std::abs(s.tilt_rad), 4.0 * kPi / 180.0 + 1e-12);
+    EXPECT_GE(s.fade, 0.0);
+    EXPECT_LE(s.fade, 0.5);
+    EXPECT_GE(s.wear.rim_dark, 0.2);
+    EXPECT_LE(s.wear.rim_dark, 1.0);
+    EXPECT_LE(s.wear.grime, 0.6);
+    EXPECT_LE(s.bend_rad, 20.0 * kPi / 180.0 + 1e-12);
+    EXPECT_GE(s.retro, 0.5);
+    EXPECT_LE(s.retro, 2.0);
+    stickers.insert(s.wear.stickers);
+    hue_lo = std::min(hue_lo, s.wear.hue_shift_deg);
+    hue_hi = std::max(hue_hi, s.wear.hue_shift_deg);
+  }
+  EXPECT_EQ(stickers, (std::set<int>{1, 2, 3}));  // every count of the range, none outside
+  EXPECT_LT(hue_lo, -25.0);                       // spread over the range
+  EXPECT_GT(hue_hi, 25.0);
+  // Deterministic.
+  const auto again = placeSigns(net, worn);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    EXPECT_EQ(again[i].wear.hue_shift_deg, b[i].wear.hue_shift_deg);
+    EXPECT_EQ(again[i].face_size_m, b[i].face_size_m);
+  }
+}
+
+TEST(Scatter, PlacementRangesReplaceTheFixedOnes) {
+  const RoadNetwork net = straightRoad(5000.0);
+  Scenario sc = scatterScenario(25.0);
+  sc.scatter.lateral_offset_m = {2.0, 3.0};
+  sc.scatter.mount_height_m = 1.5;  // fixed
+  sc.scatter.yaw_deg = {10.0, 20.0};
+  const auto signs = placeSigns(net, sc);
+  ASSERT_GT(signs.size(), 150u);
+  for (const SignInstance& s : signs) {
+    EXPECT_GE(-s.face_centre_m.y(), 3.5 + 2.0 - 1e-9);
+    EXPECT_LE(-s.face_centre_m.y(), 3.5 + 3.0 + 1e-9);
+    EXPECT_NEAR(s.face_centre_m.z(), 1.5, 1e-9);
+    const double yaw = angleDiff(s.facing_rad, kPi);
+    EXPECT_GE(yaw, 10.0 * kPi / 180.0 - 1e-9);
+    EXPECT_LE(yaw, 20.0 * kPi / 180.0 + 1e-9);
+  }
+}
+
+TEST(Scenery, ShoulderMovesTheRoadsideOutAndIsPavedAsRoad) {
+  const RoadNetwork net = straightRoad(1000.0);
+  Scenario sc = sceneryScenario(1.0, 1.0);
+  sc.scenery.shoulder_m = 1.5;
+  sc.signs = {placement("stop", "E0", 300.0, false, 0.8)};
+  const auto signs = placeSigns(net, sc);
+  // The sign's offset is measured from the shoulder's outer edge.
+  EXPECT_NEAR(signs.at(0).face_centre_m.y(), -(3.5 + 1.5 + 0.8), 1e-9);
+  const Scenery s = generateScenery(net, sc, signs);
+  double shoulder_len = 0;
+  for (const RoadsideStrip& strip : s.shoulders) {
+    EXPECT_EQ(strip.height_m, 0.0);
+    for (std::size_t i = 0; i < strip.left_m.size(); ++i) {
+      const double a = std::abs(strip.left_m[i].y()), b = std::abs(strip.right_m[i].y());
+      EXPECT_NEAR(std::min(a, b), 3.5, 1e-9);  // from the road's edge
+      EXPECT_NEAR(std::max(a, b), 5.0, 1e-9);  // to the curb
+    }
+    shoulder_len += std::abs(strip.left_m.back().x() - strip.left_m.front().x());
+  }
+  EXPECT_GT(shoulder_len, 2 * 980.0);  // both sides, nearly the whole road
+  for (const RoadsideStrip& strip : s.strips) {
+    for (std::size_t i = 0; i < strip.left_m.size(); ++i) {
+      const double inner = std::min(std::abs(strip.left_m[i].y()), std::abs(strip.right_m[i].y()));
+      EXPECT_NEAR(inner, strip.kind == RoadsideStrip::Kind::kCurb ? 5.0 : 5.15, 1e-9);
+    }
+  }
+  // Every object stands at least as far out as without the shoulder, lamps 1.5 m further.
+  Scenario flat = sc;
+  flat.scenery.shoulder_m = 0.0;
+  const Scenery f = generateScenery(net, flat, placeSigns(net, flat));
+  EXPECT_TRUE(f.shoulders.empty());
+  double lamp_y = 0, flat_lamp_y = 0;
+  for (const SceneryObject& o : s.objects) {
+    if (o.kind == SceneryObject::Kind::kStreetLamp)
+      lamp_y = std::max(lamp_y, std::abs(o.base_m.y()));
+    if (o.kind == SceneryObject::Kind::kBuilding) {
+      EXPECT_GT(std::abs(o.base_m.y()), 5.0 + 2.65);
+    }
+  }
+  for (const SceneryObject& o : f.objects) {
+    if (o.kind == SceneryObject::Kind::kStreetLamp)
+      flat_lamp_y = std::max(flat_lamp_y, std::abs(o.base_m.y()));
+  }
+  EXPECT_NEAR(lamp_y - flat_lamp_y, 1.5, 1e-9);
+}
+
 // The golden fingerprints below were printed by this test (the EXPECT_EQ failure message) from
 // the single-function generateScenery of commit a695163, before it was split into one function
 // per kind of scenery; the split must keep every object, strip, order and random draw. Update

@@ -1,6 +1,7 @@
 #pragma once
 /// Light and paint: the parts of the world that are not geometry.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,15 @@ struct MarkingStyle {
   Rgb colour = {0.85f, 0.85f, 0.85f};         ///< albedo of edge and lane lines
   Rgb centre_colour = {0.85f, 0.85f, 0.85f};  ///< albedo of the centre line
   bool centre_dashed = false;                 ///< centre line dashed (true) or solid
+  double wear = 0.0;  ///< 0..1, paint eroded: seeded holes and thinning along the stripes
+  double fade = 0.0;  ///< 0..1, paint albedo pulled toward the asphalt's
+  /// 0..1, share of dashes and of 3-10 m pieces of solid lines left unpainted (seeded)
+  double missing = 0.0;
+  double patches_per_km = 0.0;  ///< 0..50, patched asphalt rectangles per km of lane (seeded)
+  /// linear 0..1, asphalt albedo; unset: the renderer's own (RenderParams::asphalt_albedo)
+  std::optional<Rgb> road_albedo;
+  bool double_centre = false;  ///< centre line as two parallel stripes
+  double double_gap_m = 0.1;   ///< m, 0.05..0.5, clear gap between the two centre stripes
 };
 
 std::vector<std::string> markingPresetNames();

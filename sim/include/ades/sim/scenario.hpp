@@ -1,6 +1,7 @@
 #pragma once
 /// Scenario files (YAML): what to drive, where, seen through which camera, under which light.
 /// The format is documented in docs/scenario_format.md.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -66,6 +67,22 @@ struct Expectation {
   int column = 0;
 };
 
+/// A value drawn uniformly from [min, max] for each item (min == max: a fixed value). A plain
+/// number converts to the fixed value.
+struct UniformRange {
+  double min = 0.0;
+  double max = 0.0;
+  UniformRange() = default;
+  UniformRange(double v) : min(v), max(v) {}  // NOLINT(google-explicit-constructor): fixed value
+  UniformRange(double lo, double hi) : min(lo), max(hi) {}
+};
+
+/// An integer drawn uniformly from {min, ..., max} for each item.
+struct IntRange {
+  int min = 0;
+  int max = 0;
+};
+
 /// One sign placed explicitly along an edge.
 struct SignPlacement {
   std::string class_key;          ///< SignClass::key
@@ -76,8 +93,14 @@ struct SignPlacement {
   double mount_height_m = 2.2;    ///< m, road to the face centre
   double yaw_deg = 0.0;           ///< deg, extra turn of the face away from facing traffic
   double face_size_m = 0.7;       ///< m, 0.6, 0.7 or 0.9 (Turkish standard sizes)
-  double fade = 0.0;              ///< 0..1
+  double fade = 0.0;              ///< 0..1, colours washed toward a light grey
   double tilt_deg = 0.0;          ///< deg, rotation of the face about its normal
+  double hue_shift_deg = 0.0;     ///< deg, -40..40, red paint's hue: - pink, + orange
+  double rim_dark = 0.0;          ///< 0..1, red paint darkened toward a dirty brownish red
+  double grime = 0.0;             ///< 0..1, seeded blotchy dirt over the face
+  int stickers = 0;               ///< 0..4, small light rectangles stuck on the face
+  double bend_deg = 0.0;          ///< deg, 0..30, fold of the face along its vertical centre
+  double retro = 1.0;             ///< 0..3, retroreflection relative to lighting.retroreflection
   int line = 0;                   ///< position in the scenario file, for errors found later
   int column = 0;
 };
@@ -88,8 +111,19 @@ struct SignScatter {
   double spacing_m = 60.0;  ///< m, mean distance between signs along the route
   /// Weights by family ("warning", "prohibition", "regulatory", "informational") or class key.
   std::vector<std::pair<std::string, double>> mix;
-  double face_size_m = 0.7;    ///< m
-  double left_fraction = 0.0;  ///< share placed on the left side
+  UniformRange face_size_m{0.7};            ///< m
+  double left_fraction = 0.0;               ///< share placed on the left side
+  UniformRange lateral_offset_m{0.5, 1.5};  ///< m, from the road's outer edge to the post
+  UniformRange mount_height_m{2.0, 2.6};    ///< m, road to the face centre
+  UniformRange yaw_deg{-5.0, 5.0};          ///< deg, extra turn away from facing traffic
+  UniformRange tilt_deg{0.0};               ///< deg, rotation about the face normal
+  UniformRange fade{0.0};                   ///< 0..1 (SignPlacement::fade)
+  UniformRange hue_shift_deg{0.0};          ///< deg (SignPlacement::hue_shift_deg)
+  UniformRange rim_dark{0.0};               ///< 0..1 (SignPlacement::rim_dark)
+  UniformRange grime{0.0};                  ///< 0..1 (SignPlacement::grime)
+  UniformRange bend_deg{0.0};               ///< deg (SignPlacement::bend_deg)
+  UniformRange retro{1.0};                  ///< 0..3 (SignPlacement::retro)
+  IntRange stickers;                        ///< count 0..4 (SignPlacement::stickers)
 };
 
 /// Other traffic, inserted by the session from the scenario seed.
@@ -113,6 +147,9 @@ struct SceneryParams {
   double building_max_height_m = 30.0;   ///< m
   double building_min_setback_m = 4.0;   ///< m, from the sidewalk's outer border to the front wall
   double building_max_setback_m = 12.0;  ///< m
+  /// m, asphalt strip beyond the road's outer edge (edge line) before the curb; the roadside
+  /// (curbs, sidewalks, objects, signs) moves out by it
+  double shoulder_m = 0.0;
 };
 
 struct TunnelSpec {
@@ -133,6 +170,11 @@ struct SensorParams {
   bool auto_exposure = false;        ///< exposure follows scene brightness with a lag
   double auto_exposure_tau_s = 0.8;  ///< s, time constant of that lag
   int jpeg_quality = 0;              ///< 1..100, 0 = no JPEG round trip
+  /// Channel gains (r, g, b), 0.5..2 each: a white-balance error
+  std::array<double, 3> colour_cast = {1.0, 1.0, 1.0};
+  double saturation = 1.0;   ///< 0..2, 1 unchanged, 0 grey (about Rec. 601 luma)
+  double gamma = 1.0;        ///< 0.3..3, output = 255 (v / 255)^(1 / gamma); 1 unchanged
+  double black_level = 0.0;  ///< 8-bit levels 0..40 added (lifted blacks, flare)
 };
 
 /// One name of the optional top-level `methods` list, with its position for errors.
