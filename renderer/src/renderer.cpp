@@ -1139,15 +1139,23 @@ void Renderer::setScene(const sim::RoadNetwork& net, const sim::MarkingStyle& st
 void Renderer::setWorld(const sim::Scenery& scenery, const std::vector<sim::SignInstance>& signs) {
   Impl& m = *impl_;
   const WorldMesh mesh = buildWorldMesh(scenery, signs, m.origin, m.road_points);
-  // Sign pictures, one layer per class.
+  // Sign pictures, one layer per class and wear (each class drawn once).
   std::vector<cv::Mat> pictures;
-  for (const int id : mesh.sign_classes) {
-    const sim::SignClass* cls = sim::findSignClass(id);
-    cv::Mat pic;
-    if (cls) pic = drawSign(*cls, kSignPicturePx);
-    if (pic.type() != CV_8UC4 || pic.rows != kSignPicturePx || pic.cols != kSignPicturePx)
-      pic = cv::Mat(kSignPicturePx, kSignPicturePx, CV_8UC4, cv::Scalar(150, 150, 150, 255));
-    pictures.push_back(bleedPicture(pic));
+  std::vector<std::pair<int, cv::Mat>> drawn;
+  for (size_t k = 0; k < mesh.sign_classes.size(); ++k) {
+    const int id = mesh.sign_classes[k];
+    auto it =
+        std::find_if(drawn.begin(), drawn.end(), [&](const auto& d) { return d.first == id; });
+    if (it == drawn.end()) {
+      const sim::SignClass* cls = sim::findSignClass(id);
+      cv::Mat pic;
+      if (cls) pic = drawSign(*cls, kSignPicturePx);
+      if (pic.type() != CV_8UC4 || pic.rows != kSignPicturePx || pic.cols != kSignPicturePx)
+        pic = cv::Mat(kSignPicturePx, kSignPicturePx, CV_8UC4, cv::Scalar(150, 150, 150, 255));
+      it = drawn.insert(drawn.end(), {id, pic});
+    }
+    const sim::SignWear& wear = mesh.sign_wear[k];
+    pictures.push_back(bleedPicture(wear.any() ? wearSign(it->second, wear) : it->second));
   }
   m.makeCurrent();
   glBindBuffer(GL_ARRAY_BUFFER, m.world_vbo);

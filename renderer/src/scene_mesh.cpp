@@ -406,41 +406,91 @@ double groundZ(const std::vector<Vec3>& points, const Vec3& at) {
   return z;
 }
 
+/// The part of a convex outline (face coordinates) on one side of the fold x = 0 (side +1: x >= 0,
+/// -1: x <= 0), Sutherland-Hodgman.
+std::vector<std::array<double, 2>> halfOutline(const std::vector<std::array<double, 2>>& o,
+                                               double side) {
+  std::vector<std::array<double, 2>> out;
+  for (size_t i = 0; i < o.size(); ++i) {
+    const auto& a = o[i];
+    const auto& c = o[(i + 1) % o.size()];
+    const double da = side * a[0], dc = side * c[0];
+    if (da >= 0) out.push_back(a);
+    if ((da > 0 && dc < 0) || (da < 0 && dc > 0)) {
+      const double t = da / (da - dc);
+      out.push_back({0.0, a[1] + t * (c[1] - a[1])});
+    }
+  }
+  return out;
+}
+
+/// A bent face (bend_rad > 0): its two halves as separate planes (sim::signFacePoint), each
+/// with its back plate kSignBackOffsetM behind it along its own normal.
+void addBentFace(ObjectBuilder& b, ObjectBuilder& faces, const sim::SignInstance& sign,
+                 const std::vector<std::array<double, 2>>& outline, const Style& fs,
+                 const Style& ms) {
+  Vec3 right, up, normal;
+  signFaceAxes(sign, right, up, normal);
+  const double h = sign.bend_rad / 2;
+  for (const double side : {-1.0, 1.0}) {
+    const Vec3 n = std::cos(h) * normal + side * std::sin(h) * right;
+    std::vector<Vec3> face, back;
+    std::vector<Eigen::Vector2d> uv;
+    for (const auto& o : halfOutline(outline, side)) {
+      const Vec3 p = sim::signFacePoint(sign, o[0], o[1]);
+      face.push_back(p);
+      back.push_back(p - kSignBackOffsetM * n);
+      uv.emplace_back(0.5 - o[0], 0.5 - o[1]);
+    }
+    faces.polygon(face, n, fs, uv);
+    b.polygon(back, -n, ms);
+  }
+}
+
 void addSign(ObjectBuilder& b, const sim::SignInstance& sign, float layer,
              const std::vector<Vec3>& ground_points, std::vector<ObjectVertex>& face_vertices,
              std::vector<std::uint32_t>& face_indices, const Vec3& origin,
              const std::function<void(bool)>& mark) {
   if (!sign.face_centre_m.allFinite() || !finitePositive(sign.face_size_m) ||
-      !std::isfinite(sign.facing_rad) || !std::isfinite(sign.tilt_rad))
+      !std::isfinite(sign.facing_rad) || !std::isfinite(sign.tilt_rad) ||
+      !std::isfinite(sign.bend_rad) || !std::isfinite(sign.retro))
     return;
   const sim::SignClass* cls = sim::findSignClass(sign.class_id);
   const auto outline = sim::signOutline(cls ? cls->shape : sim::SignShape::kRectangle);
   Vec3 right, up, normal;
   signFaceAxes(sign, right, up, normal);
-  std::vector<Vec3> face, back;
-  std::vector<Eigen::Vector2d> uv;
-  for (const auto& o : outline) {
-    const Vec3 p = sign.face_centre_m + sign.face_size_m * (o[0] * right + o[1] * up);
-    face.push_back(p);
-    back.push_back(p - kSignBackOffsetM * normal);
-    uv.emplace_back(0.5 - o[0], 0.5 - o[1]);
-  }
   Style fs;
   fs.albedo = kWhite;
-  fs.material = {layer, static_cast<float>(std::clamp(sign.fade, 0.0, 1.0)), 1.0f, 0.0f};
+  fs.material = {layer, static_cast<float>(std::clamp(sign.fade, 0.0, 1.0)),
+                 static_cast<float>(std::max(sign.retro, 0.0)), 0.0f};
   fs.id = sim::kIdSignBase + sign.instance_id;
-  ObjectBuilder(origin, face_vertices, face_indices).polygon(face, normal, fs, uv);
   Style ms;
   ms.albedo = kSignMetal;
   ms.material = {0.0f, 0.2f, 0.0f, 0.0f};
   ms.id = sim::kIdSignBackBase + sign.instance_id;
-  b.polygon(back, -normal, ms);
+  ObjectBuilder faces(origin, face_vertices, face_indices);
+  if (sign.bend_rad > 0) {
+    addBentFace(b, faces, sign, outline, fs, ms);
+  } else {
+    std::vector<Vec3> face, back;
+    std::vector<Eigen::Vector2d> uv;
+    for (const auto& o : outline) {
+      const Vec3 p = sign.face_centre_m + sign.face_size_m * (o[0] * right + o[1] * up);
+      face.push_back(p);
+      back.push_back(p - kSignBackOffsetM * normal);
+      uv.emplace_back(0.5 - o[0], 0.5 - o[1]);
+    }
+    faces.polygon(face, normal, fs, uv);
+    b.polygon(back, -normal, ms);
+  }
   mark(false);  // the face casts the sign's shadow
   if (sign.has_post) {
     const Vec3 across(std::sin(sign.facing_rad), -std::cos(sign.facing_rad), 0.0);
     const Vec3 horiz_n(normal.x(), normal.y(), 0.0);
     const double half = kSignPostSizeM / 2.0;
-    Vec3 foot = sign.face_centre_m - (kSignBackOffsetM + half + 0.002) * horiz_n;
+    // A bent face's halves fold back past the fold: the post stands behind them.
+    const double fold = sign.bend_rad > 0 ? kSignPostSizeM * std::sin(sign.bend_rad / 2) : 0.0;
+    Vec3 foot = sign.face_centre_m - (kSignBackOffsetM + half + 0.002 + fold) * horiz_n;
     const double z0 = groundZ(ground_points, foot) - 0.05;
     const double top = std::max(sign.face_centre_m.z(), z0 + 0.1);
     foot.z() = z0;
@@ -933,9 +983,17 @@ WorldMesh buildWorldMesh(const sim::Scenery& scenery, const std::vector<sim::Sig
   std::vector<ObjectVertex> face_vertices;
   std::vector<std::uint32_t> face_indices;
   for (const auto& sign : signs) {
-    auto it = std::find(m.sign_classes.begin(), m.sign_classes.end(), sign.class_id);
-    if (it == m.sign_classes.end()) it = m.sign_classes.insert(m.sign_classes.end(), sign.class_id);
-    const float layer = static_cast<float>(it - m.sign_classes.begin());
+    // One layer per class and wear; unworn signs of a class share the catalog picture.
+    const sim::SignWear wear = sign.wear.any() ? sign.wear : sim::SignWear{};
+    size_t k = 0;
+    while (k < m.sign_classes.size() &&
+           !(m.sign_classes[k] == sign.class_id && m.sign_wear[k] == wear))
+      ++k;
+    if (k == m.sign_classes.size()) {
+      m.sign_classes.push_back(sign.class_id);
+      m.sign_wear.push_back(wear);
+    }
+    const float layer = static_cast<float>(k);
     addSign(b, sign, layer, ground_points, face_vertices, face_indices, origin,
             [&](bool caster) { mark(caster ? kCaster : kOther); });
   }

@@ -444,8 +444,12 @@ void main() {
   vec3 glow = vec3(0.0);
 #ifdef SIGN
   albedo = 0.85 * texture(u_signs, vec3(v_uv, v_material.x)).rgb;
+  // Fade (ours): toward a grey as light as the paint's brightest channel (dark paint toward a
+  // light grey of its luma), so the weaker channels rise and a faded red lightens through pink,
+  // as sun-bleached paint does, rather than darkening toward a mid grey.
   float grey = dot(albedo, vec3(0.30, 0.59, 0.11));
-  albedo = mix(albedo, vec3(0.75 * grey + 0.12), v_material.y);
+  float washed = max(0.75 * grey + 0.12, max(albedo.r, max(albedo.g, albedo.b)));
+  albedo = mix(albedo, vec3(washed), v_material.y);
 #else
   spec = v_material.y;
   interior = step(v_material.x, -0.5);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 namespace ades::renderer {
 namespace {
@@ -875,6 +876,176 @@ cv::Mat catalogContactSheet(int cell_px) {
     }
   }
   return sheet;
+}
+
+namespace {
+
+// --- Wear (ours: looks matched by eye to worn signs of GTSDB photos) ----------------------------
+
+/// sRGB of a dark, dirty red that a red threshold misses (value 0.35 against the paint's 0.78).
+constexpr std::array<double, 3> kDirtyRed = {90.0, 32.0, 26.0};
+/// sRGB of road dust and grime.
+constexpr std::array<double, 3> kDirt = {72.0, 64.0, 52.0};
+/// Sticker colours (sRGB): white, cream, light yellow, light blue, silver, light green.
+constexpr std::array<std::array<double, 3>, 6> kStickerColours = {{{242, 242, 236},
+                                                                   {236, 228, 200},
+                                                                   {240, 228, 140},
+                                                                   {168, 200, 236},
+                                                                   {200, 200, 204},
+                                                                   {182, 226, 170}}};
+
+std::array<double, 3> hsvFromRgb(const std::array<double, 3>& c) {
+  const double mx = std::max({c[0], c[1], c[2]}), mn = std::min({c[0], c[1], c[2]});
+  const double d = mx - mn;
+  double h = 0.0;
+  if (d > 0) {
+    if (mx == c[0])
+      h = 60.0 * std::fmod((c[1] - c[2]) / d + 6.0, 6.0);
+    else if (mx == c[1])
+      h = 60.0 * ((c[2] - c[0]) / d + 2.0);
+    else
+      h = 60.0 * ((c[0] - c[1]) / d + 4.0);
+  }
+  return {h, mx > 0 ? d / mx : 0.0, mx};
+}
+
+std::array<double, 3> rgbFromHsv(const std::array<double, 3>& hsv) {
+  const double h = std::fmod(std::fmod(hsv[0], 360.0) + 360.0, 360.0) / 60.0;
+  const double c = hsv[2] * hsv[1], x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = hsv[2] - c;
+  std::array<double, 3> r{};
+  switch (static_cast<int>(h)) {
+    case 0:
+      r = {c, x, 0};
+      break;
+    case 1:
+      r = {x, c, 0};
+      break;
+    case 2:
+      r = {0, c, x};
+      break;
+    case 3:
+      r = {0, x, c};
+      break;
+    case 4:
+      r = {x, 0, c};
+      break;
+    default:
+      r = {c, 0, x};
+      break;
+  }
+  return {r[0] + m, r[1] + m, r[2] + m};
+}
+
+/// Coverage of the standard red paint in an sRGB pixel (0..1): pixels are mixes of the red and
+/// another paint at anti-aliased edges, so R - max(G, B) scales with the red's share; amber and
+/// yellow (G well above B) are no red.
+double redShare(double r, double g, double b) {
+  const double red_span = kRed[2] - std::max(kRed[1], kRed[0]);
+  const double share = std::clamp((r - std::max(g, b)) / red_span, 0.0, 1.0);
+  return share * std::clamp(1.0 - (g - b) / 40.0, 0.0, 1.0);
+}
+
+/// Blotchy noise in [0, 1] over size x size px: three octaves of bicubically upsampled random
+/// lattices (6, 12 and 24 cells across).
+cv::Mat blotches(int size, std::mt19937& rng) {
+  cv::Mat sum(size, size, CV_32F, cv::Scalar(0));
+  const std::array<std::pair<int, float>, 3> octaves = {{{6, 0.55f}, {12, 0.3f}, {24, 0.15f}}};
+  for (const auto& [cells, weight] : octaves) {
+    cv::Mat lattice(cells + 1, cells + 1, CV_32F);
+    for (int y = 0; y <= cells; ++y)
+      for (int x = 0; x <= cells; ++x)
+        lattice.at<float>(y, x) = static_cast<float>(rng() >> 8) / 16777216.0f;
+    cv::Mat up;
+    cv::resize(lattice, up, cv::Size(size, size), 0, 0, cv::INTER_CUBIC);
+    sum += weight * up;
+  }
+  return sum;
+}
+
+/// The red paint replaced: hue rotated by hue_shift_deg, then darkened toward kDirtyRed.
+void wearRed(cv::Mat& bgra, const sim::SignWear& w) {
+  const std::array<double, 3> red = {kRed[2], kRed[1], kRed[0]};
+  std::array<double, 3> hsv = hsvFromRgb({red[0] / 255, red[1] / 255, red[2] / 255});
+  hsv[0] += w.hue_shift_deg;
+  std::array<double, 3> worn = rgbFromHsv(hsv);
+  const double k = std::clamp(w.rim_dark, 0.0, 1.0);
+  for (int c = 0; c < 3; ++c)
+    worn[static_cast<size_t>(c)] =
+        (1 - k) * 255 * worn[static_cast<size_t>(c)] + k * kDirtyRed[static_cast<size_t>(c)];
+  for (int y = 0; y < bgra.rows; ++y) {
+    auto* px = bgra.ptr<cv::Vec4b>(y);
+    for (int x = 0; x < bgra.cols; ++x) {
+      cv::Vec4b& p = px[x];
+      const double a = redShare(p[2], p[1], p[0]);
+      if (a <= 0) continue;
+      for (int c = 0; c < 3; ++c) {  // c in RGB order, p in BGR
+        const double v =
+            p[2 - c] + a * (worn[static_cast<size_t>(c)] - red[static_cast<size_t>(c)]);
+        p[2 - c] = cv::saturate_cast<uchar>(v);
+      }
+    }
+  }
+}
+
+/// Small light rectangles, 6-16 % of the face wide, turned up to 30 deg, inside the face.
+void addStickers(cv::Mat& bgra, int count, std::mt19937& rng) {
+  const auto u = [&](double a, double b) { return a + (b - a) * (rng() / 4294967296.0); };
+  const double n = bgra.cols;
+  cv::Mat layer = cv::Mat::zeros(bgra.size(), CV_8UC3), mask = cv::Mat::zeros(bgra.size(), CV_8U);
+  for (int k = 0; k < count; ++k) {
+    const cv::Point2f c(static_cast<float>(n * u(0.25, 0.75)),
+                        static_cast<float>(n * u(0.3, 0.75)));
+    const cv::Size2f size(static_cast<float>(n * u(0.06, 0.16)),
+                          static_cast<float>(n * u(0.04, 0.12)));
+    const auto& col = kStickerColours[static_cast<size_t>(u(0.0, 1.0) * kStickerColours.size()) %
+                                      kStickerColours.size()];
+    cv::Point2f corners[4];
+    cv::RotatedRect(c, size, static_cast<float>(u(-30.0, 30.0))).points(corners);
+    std::vector<cv::Point> pts;
+    for (const auto& q : corners) pts.emplace_back(cvRound(q.x * 16), cvRound(q.y * 16));
+    cv::fillConvexPoly(layer, pts, cv::Scalar(col[2], col[1], col[0]), cv::LINE_AA, 4);
+    cv::fillConvexPoly(mask, pts, cv::Scalar(255), cv::LINE_AA, 4);
+  }
+  for (int y = 0; y < bgra.rows; ++y)
+    for (int x = 0; x < bgra.cols; ++x) {
+      const double a = mask.at<uchar>(y, x) / 255.0;
+      if (a <= 0) continue;
+      cv::Vec4b& p = bgra.at<cv::Vec4b>(y, x);
+      const cv::Vec3b s = layer.at<cv::Vec3b>(y, x);
+      // fillConvexPoly's anti-aliased edge already blends s with black: un-premultiply.
+      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uchar>((1 - a) * p[c] + s[c]);
+    }
+}
+
+/// Dirt: blotches that darken and desaturate, 25 % of the grime everywhere, the rest by blotch.
+void addGrime(cv::Mat& bgra, double grime, std::mt19937& rng) {
+  const cv::Mat b = blotches(bgra.cols, rng);
+  const double g = std::clamp(grime, 0.0, 1.0);
+  for (int y = 0; y < bgra.rows; ++y)
+    for (int x = 0; x < bgra.cols; ++x) {
+      const double blot = std::clamp((b.at<float>(y, x) - 0.3) / 0.4, 0.0, 1.0);
+      const double amount = 0.85 * g * (0.25 + 0.75 * blot * blot * (3 - 2 * blot));
+      cv::Vec4b& p = bgra.at<cv::Vec4b>(y, x);
+      const double grey = 0.114 * p[0] + 0.587 * p[1] + 0.299 * p[2];
+      for (int c = 0; c < 3; ++c) {
+        const double target = 0.55 * grey + 0.45 * kDirt[static_cast<size_t>(2 - c)];
+        p[c] = cv::saturate_cast<uchar>((1 - amount) * p[c] + amount * target);
+      }
+    }
+}
+
+}  // namespace
+
+cv::Mat wearSign(const cv::Mat& bgra, const sim::SignWear& wear) {
+  CV_Assert(bgra.type() == CV_8UC4 && bgra.rows == bgra.cols);
+  cv::Mat out = bgra.clone();
+  if (!wear.any()) return out;
+  if (wear.hue_shift_deg != 0.0 || wear.rim_dark > 0.0) wearRed(out, wear);
+  // Separate generators, so the sticker count does not move the grime.
+  std::mt19937 sticker_rng(wear.seed ^ 0x571C4E85u), grime_rng(wear.seed ^ 0x6A1E0B3Du);
+  if (wear.stickers > 0) addStickers(out, std::min(wear.stickers, 4), sticker_rng);
+  if (wear.grime > 0.0) addGrime(out, wear.grime, grime_rng);
+  return out;
 }
 
 }  // namespace ades::renderer

@@ -8,3 +8,6 @@ ades_add_test(test_sign_textures SOURCES test_sign_textures.cpp LIBS ades::rende
 
 # The camera output stage: noise, blur, vignetting, auto exposure, JPEG, lens distortion.
 ades_add_test(test_camera_effects SOURCES test_camera_effects.cpp LIBS ades::renderer opencv_imgproc)
+
+# Sign and marking wear on small drawn scenes.
+ades_add_test(test_wear SOURCES test_wear.cpp LIBS ades::renderer opencv_core)

@@ -120,6 +120,9 @@ struct WorldMesh {
   IndexRange tunnel_ceilings;
   /// Class id of each picture layer (ObjectVertex::material[0] of the faces indexes this).
   std::vector<int> sign_classes;
+  /// Wear of each picture layer (same length): unworn signs of a class share one layer with
+  /// the default SignWear, each distinct wear gets its own (renderer::wearSign).
+  std::vector<sim::SignWear> sign_wear;
   std::vector<LampLight> lamps;  ///< street-lamp heads and tunnel ceiling lamps
 };
 
@@ -139,7 +142,10 @@ using sim::signFaceAxes;
 ///   kSignBackOffsetM behind it facing away; when has_post a grey kSignPostSizeM square post
 ///   behind the plate from the ground (the z of the nearest of ground_points in x, y, else 0)
 ///   up to the face centre. Face ids kIdSignBase + instance_id, back and post kIdSignBackBase +
-///   instance_id.
+///   instance_id. With bend_rad > 0 the face and its plate are two planes, the outline cut at
+///   x = 0 and each half placed by sim::signFacePoint (turned back by bend_rad / 2, so each half
+///   has its own normal and shading); the post moves back by the fold. The face's
+///   retroreflective gain (material[2]) is sign.retro.
 /// - Buildings: length x width x height boxes about base_m turned by yaw_rad, walls with the
 ///   window pattern, a darker roof.
 /// - Trees: a trunk (0.3 m square up to 40 % of height_m) and an icosahedral ellipsoid crown
