@@ -24,6 +24,13 @@ std::vector<int> tusimpleHSamples(int height, int roi_rows, int step_px) {
   return rows;
 }
 
+std::vector<int> tusimpleFullHSamples(int height) {
+  CV_Assert(height > 0);
+  std::vector<int> rows;
+  for (int r = 160; r <= 710; r += 10) rows.push_back(int(std::lround(double(r) * height / 720.0)));
+  return rows;
+}
+
 TusimpleLane tusimpleLaneXs(const LanePolyline& lane, const std::vector<int>& h_samples,
                             int width) {
   TusimpleLane xs(h_samples.size(), kTusimpleAbsent);
@@ -149,6 +156,13 @@ std::vector<LanePolyline> lanesFromGroundTruth(const std::vector<LaneBoundaryGt>
   std::vector<LanePolyline> out;
   out.reserve(gt.size());
   for (const auto& g : gt) out.push_back(g.image_polyline);
+  return out;
+}
+
+std::vector<LanePolyline> fullLanesFromGroundTruth(const std::vector<LaneBoundaryGt>& gt) {
+  std::vector<LanePolyline> out;
+  out.reserve(gt.size());
+  for (const auto& g : gt) out.push_back(g.full_polyline);
   return out;
 }
 

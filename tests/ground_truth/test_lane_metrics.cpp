@@ -41,6 +41,53 @@ TEST(LaneMetrics, HSamplesScaleTusimpleRows) {
   EXPECT_EQ(ts.back(), 710);
 }
 
+TEST(LaneMetrics, FullHSamplesAreTusimpleRowsScaled) {
+  // TuSimple's own rows, 160..710 step 10 of 720, up to the horizon.
+  const auto ts = tusimpleFullHSamples(720);
+  ASSERT_EQ(ts.size(), 56u);
+  for (size_t i = 0; i < ts.size(); ++i) EXPECT_EQ(ts[i], 160 + 10 * int(i));
+  // At 288 rows: round(r * 0.4) = 64, 68, ..., 284, far above the ROI's top row 172.
+  const auto rows = tusimpleFullHSamples(kH);
+  ASSERT_EQ(rows.size(), 56u);
+  for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i], 64 + 4 * int(i));
+  // The ROI rows are its bottom 29.
+  const auto roi = tusimpleHSamples(kH);
+  EXPECT_EQ(std::vector<int>(rows.end() - long(roi.size()), rows.end()), roi);
+  // Rounded, not truncated: 1080 rows give 240, 255, ..., 1065 and 540 rows 120, ..., 533.
+  EXPECT_EQ(tusimpleFullHSamples(1080).back(), 1065);
+  EXPECT_EQ(tusimpleFullHSamples(540)[1], 128);  // 170 * 0.75 = 127.5
+  EXPECT_EQ(tusimpleFullHSamples(540).back(), 533);
+}
+
+// A lane labelled up to row 100 and a prediction of it that stops at the ROI's top (row 172):
+// right on every ROI row, so it matches there; on TuSimple's full rows it is absent on the 18
+// rows 100..168 where the label has the lane, 38 of 56 rows right (0.68 < 0.85), a miss.
+TEST(LaneMetrics, RoiOnlyPredictionMissesALaneLabelledToTheHorizon) {
+  const LanePolyline label = {{200.0, 287.0}, {248.0, 100.0}};
+  const double x_at_172 = 200.0 + 48.0 * (287.0 - 172.0) / 187.0;
+  const LanePolyline roi_only = {{200.0, 287.0}, {x_at_172, 172.0}};
+  const auto full_rows = tusimpleFullHSamples(kH), roi_rows = tusimpleHSamples(kH);
+  const auto score = [&](const std::vector<int>& rows, const LanePolyline& pred) {
+    return scoreTusimple(tusimpleLanes({pred}, rows, kW), tusimpleLanes({label}, rows, kW), rows,
+                         kW);
+  };
+  const TusimpleFrameScore on_roi = score(roi_rows, roi_only);
+  EXPECT_DOUBLE_EQ(on_roi.accuracy, 1.0);
+  EXPECT_DOUBLE_EQ(on_roi.fn, 0.0);
+  const TusimpleFrameScore on_full = score(full_rows, roi_only);
+  EXPECT_NEAR(on_full.accuracy, 38.0 / 56.0, 1e-12);
+  EXPECT_DOUBLE_EQ(on_full.fn, 1.0);
+  EXPECT_DOUBLE_EQ(on_full.fp, 1.0);
+  // The whole lane matches on the full rows.
+  EXPECT_DOUBLE_EQ(score(full_rows, label).accuracy, 1.0);
+  // The scorer gives the same on the full rows.
+  LaneFrameScorer scorer({kW, kH}, full_rows);
+  scorer.setGroundTruth({label});
+  const TusimpleFrameScore s = scorer.scoreTusimple(tusimpleLanes({roi_only}, full_rows, kW));
+  EXPECT_EQ(s.accuracy, on_full.accuracy);
+  EXPECT_EQ(s.fn, on_full.fn);
+}
+
 TEST(LaneMetrics, PolylineToTusimpleXs) {
   const std::vector<int> rows = {100, 110, 120, 130, 140};
   // Near to far, covering rows 105..135 only.

@@ -29,13 +29,20 @@ inline constexpr int kTusimpleAbsent = -2;
 // ---------------------------------------------------------------------------------------------
 // Lane representation
 
-/// TuSimple rows for a frame of the given height. TuSimple samples rows 160..710 step 10 of a
-/// 720 px image: every 10 px from 10 px above the bottom edge up to where the road starts. Here
-/// the step is 10 * height / 720 rounded (4 px at 288) unless step_px > 0, the rows run from
-/// height - step up to the top of the lane ROI (the bottom roi_rows rows), and are returned top
-/// to bottom as in TuSimple. At 512x288 that is 172, 176, ..., 284 (29 rows).
+/// TuSimple rows over the lane ROI for a frame of the given height. TuSimple samples rows
+/// 160..710 step 10 of a 720 px image: every 10 px from 10 px above the bottom edge up to where
+/// the road starts. Here the step is 10 * height / 720 rounded (4 px at 288) unless step_px > 0,
+/// the rows run from height - step up to the top of the lane ROI (the bottom roi_rows rows), and
+/// are returned top to bottom as in TuSimple. At 512x288 that is 172, 176, ..., 284 (29 rows):
+/// the rows of `tusimple_roi` in metrics.json, and of `ades detect`.
 std::vector<int> tusimpleHSamples(int height, int roi_rows = pipeline::kLaneRoiRows,
                                   int step_px = 0);
+
+/// TuSimple's own rows scaled to a frame of the given height, top to bottom: round(r * height /
+/// 720) for r = 160, 170, ..., 710 (the benchmark labels lanes up to the horizon). At 288 px:
+/// 64, 68, ..., 284 (56 rows); at 720 px TuSimple's h_samples themselves. The rows of the
+/// full-lane `tusimple` scores.
+std::vector<int> tusimpleFullHSamples(int height);
 
 /// x of the polyline on each row, by linear interpolation between the two vertices around the
 /// row (the first such segment from the start), rounded to px. kTusimpleAbsent where no
@@ -53,8 +60,11 @@ std::vector<TusimpleLane> tusimpleLanes(const std::vector<LanePolyline>& lanes,
 std::vector<LanePolyline> lanesFromLines(const std::vector<pipeline::PolarLine>& lines,
                                          cv::Size frame, int roi_rows = pipeline::kLaneRoiRows);
 
-/// The ground truth's image polylines (already inside the ROI, near to far).
+/// The ground truth's ROI polylines (image_polyline: already inside the ROI, near to far).
 std::vector<LanePolyline> lanesFromGroundTruth(const std::vector<LaneBoundaryGt>& gt);
+
+/// The ground truth's full polylines (full_polyline: the whole visible boundary, near to far).
+std::vector<LanePolyline> fullLanesFromGroundTruth(const std::vector<LaneBoundaryGt>& gt);
 
 /// x of the polyline at row v, px, by linear interpolation along rows (the first segment from
 /// the start that spans the row); NaN when none does.
@@ -232,7 +242,7 @@ CulaneFrameScore scoreCulane(const std::vector<LanePolyline>& pred,
 class LaneFrameScorer {
  public:
   /// frame: px, the image size the lanes are in; h_samples: px, TuSimple rows
-  /// (tusimpleHSamples()); p: CULane's threshold and lane width.
+  /// (tusimpleFullHSamples() or tusimpleHSamples()); p: CULane's threshold and lane width.
   LaneFrameScorer(cv::Size frame, std::vector<int> h_samples, const CulaneParams& p = {});
 
   /// The frame's ground truth (image polylines, near to far), once per frame before scoring.
