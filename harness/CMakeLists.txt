@@ -39,6 +39,7 @@ add_executable(ades
   src/cli/detect_command.cpp
   src/cli/train_command.cpp
   src/cli/methods_command.cpp
+  src/cli/sample_command.cpp
   src/cli/bench_command.cpp
   src/cli/bench_chapter4_command.cpp
   src/cli/bench_chapter5_command.cpp

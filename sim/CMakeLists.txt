@@ -7,6 +7,8 @@ add_library(ades_sim
   src/sumo_session.cpp
   src/sign_catalog.cpp
   src/sign_outline.cpp
+  src/road_generator.cpp
+  src/distribution.cpp
   src/world_builder.cpp
 )
 add_library(ades::sim ALIAS ades_sim)

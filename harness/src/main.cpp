@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   ades::cli::addTrainCommand(app, exit_code);
   ades::cli::addBenchCommand(app, exit_code);
   ades::cli::addMethodsCommand(app, exit_code);
+  ades::cli::addSampleCommand(app, exit_code);
   try {
     app.parse(argc, argv);  // runs the chosen command's callback
   } catch (const CLI::ParseError& e) {

@@ -30,3 +30,6 @@ ades_add_test(test_world_builder SOURCES test_world_builder.cpp LIBS ades::sim)
 
 # The sign catalog: ids, keys, codes, families and shapes, look-ups.
 ades_add_test(test_sign_catalog SOURCES test_sign_catalog.cpp LIBS ades::sim)
+
+# Scenario distributions: samplers, splits, determinism, the road generator, bad input.
+ades_add_test(test_distribution SOURCES test_distribution.cpp LIBS ades::sim)

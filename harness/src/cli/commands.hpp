@@ -23,6 +23,7 @@ void addSignsCommand(CLI::App& app, int& exit_code);
 void addDetectCommand(CLI::App& app, int& exit_code);
 void addTrainCommand(CLI::App& app, int& exit_code);
 void addMethodsCommand(CLI::App& app, int& exit_code);
+void addSampleCommand(CLI::App& app, int& exit_code);
 void addBenchCommand(CLI::App& app, int& exit_code);  ///< its four subcommands
 void addBenchChapter4Command(CLI::App& bench, int& exit_code);
 void addBenchChapter5Command(CLI::App& bench, int& exit_code);
