@@ -100,6 +100,19 @@ CameraEffects::CameraEffects(const sim::SensorParams& p, const sim::PinholeCamer
   require(p.vignetting >= 0 && p.vignetting <= 1, "vignetting must be in [0, 1]");
   require(p.jpeg_quality >= 0 && p.jpeg_quality <= 100, "jpeg_quality must be in [0, 100]");
   require(!p.auto_exposure || p.auto_exposure_tau_s > 0, "auto_exposure_tau_s must be > 0");
+  for (const double g : p.colour_cast)
+    require(g >= 0 && std::isfinite(g), "colour_cast must be >= 0");
+  require(p.saturation >= 0 && std::isfinite(p.saturation), "saturation must be >= 0");
+  require(p.gamma > 0 && std::isfinite(p.gamma), "gamma must be > 0");
+  require(p.black_level >= 0 && p.black_level <= 255, "black_level must be in [0, 255]");
+  colour_mix_ = p.colour_cast != std::array<double, 3>{1.0, 1.0, 1.0} || p.saturation != 1.0 ||
+                p.black_level != 0.0;
+  if (p.gamma != 1.0) {
+    gamma_lut_.resize(256);
+    for (int v = 0; v < 256; ++v)
+      gamma_lut_[static_cast<size_t>(v)] =
+          cv::saturate_cast<std::uint8_t>(255.0 * std::pow(v / 255.0, 1.0 / p.gamma));
+  }
 
   const std::uint64_t hi = rng_(), lo = rng_();
   noise_state_ = (hi << 32) | lo;
@@ -160,7 +173,7 @@ CameraEffects::CameraEffects(const sim::SensorParams& p, const sim::PinholeCamer
 
 bool CameraEffects::active() const {
   return p_.exposure_time_s > 0 || p_.vignetting > 0 || distortion_ || noise_ ||
-         p_.jpeg_quality >= 1 || p_.auto_exposure;
+         p_.jpeg_quality >= 1 || p_.auto_exposure || colour_mix_ || !gamma_lut_.empty();
 }
 
 bool CameraEffects::motionBlur(const cv::Mat& bgr, double speed_mps) {
@@ -237,6 +250,29 @@ void CameraEffects::addNoise() {
   }
 }
 
+void CameraEffects::applyColour(cv::Mat& bgr) const {
+  if (colour_mix_) {
+    const float gb = static_cast<float>(p_.colour_cast[2]),
+                gg = static_cast<float>(p_.colour_cast[1]),
+                gr = static_cast<float>(p_.colour_cast[0]);
+    const float sat = static_cast<float>(p_.saturation), black = static_cast<float>(p_.black_level);
+    for (int y = 0; y < bgr.rows; ++y) {
+      std::uint8_t* px = bgr.ptr<std::uint8_t>(y);
+      for (int x = 0; x < bgr.cols; ++x, px += 3) {
+        const float b = gb * px[0], g = gg * px[1], r = gr * px[2];
+        const float luma = 0.114f * b + 0.587f * g + 0.299f * r;  // Rec. 601, encoded values
+        px[0] = cv::saturate_cast<std::uint8_t>(luma + sat * (b - luma) + black);
+        px[1] = cv::saturate_cast<std::uint8_t>(luma + sat * (g - luma) + black);
+        px[2] = cv::saturate_cast<std::uint8_t>(luma + sat * (r - luma) + black);
+      }
+    }
+  }
+  if (!gamma_lut_.empty()) {
+    const cv::Mat lut(1, 256, CV_8U, const_cast<std::uint8_t*>(gamma_lut_.data()));
+    cv::LUT(bgr, lut, bgr);
+  }
+}
+
 void CameraEffects::updateExposure(const cv::Mat& bgr, double dt_s) {
   if (!(dt_s > 0)) return;
   constexpr float kFloor = 1e-3f;  // linear luminance, keeps log() finite on black
@@ -282,6 +318,7 @@ void CameraEffects::apply(cv::Mat& bgr, const EffectInputs& in) {
     if (noise_) addNoise();
     work_.convertTo(bgr, CV_8U);  // rounds and saturates
   }
+  applyColour(bgr);
   if (!jpeg_params_.empty()) {
     cv::imencode(".jpg", bgr, jpeg_buf_, jpeg_params_);
     cv::imdecode(jpeg_buf_, cv::IMREAD_COLOR, &bgr);

@@ -27,6 +27,7 @@ constexpr double kDegToRad = M_PI / 180.0;
 // ground. The factor term scales with the depth slope, so it holds at grazing angles far away.
 constexpr GLfloat kMarkingOffset[2] = {-2.0f, -4.0f};
 constexpr GLfloat kAsphaltOffset[2] = {-1.0f, -2.0f};
+constexpr GLfloat kPatchOffset[2] = {-1.5f, -3.0f};  // patches between asphalt and paint
 
 // Sun shadows: one map over a square (in the sun's view) holding the bounding sphere of the view
 // frustum up to kShadowRangeM. Its centre is snapped to cells of kShadowSnapTexels texels, so
@@ -57,8 +58,8 @@ constexpr double kRainFog = 0.0015;          // 1/m, rain's veil as extra fog at
 constexpr int kSignPicturePx = 256;
 constexpr int kSkyVertices = 16 * 18 * 6;  // the sky grid of shaders::kSkyVertex
 
-enum Feature : unsigned { kShadows = 1u, kLights = 2u, kRain = 4u, kTunnels = 8u };
-constexpr unsigned kFeatureCombos = 16;
+enum Feature : unsigned { kShadows = 1u, kLights = 2u, kRain = 4u, kTunnels = 8u, kWear = 16u };
+constexpr unsigned kFeatureCombos = 32;
 enum Kind : unsigned { kGround, kAsphalt, kMarking, kObject, kSign, kKinds };
 const char* const kKindDefine[kKinds] = {"GROUND", "ASPHALT", "MARKING", "OBJECT", "SIGN"};
 
@@ -300,7 +301,10 @@ struct Renderer::Impl {
   // Scene state from setScene().
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   Eigen::Vector2d noise_offset = Eigen::Vector2d::Zero();
-  IndexRange markings, asphalt, ground;
+  IndexRange markings, asphalt, ground, patches, shoulders;
+  SceneMesh scene_mesh;     // the road mesh as built, kept to add the shoulders of a world to
+  sim::Rgb road_albedo{};   // linear, the asphalt's (shoulders are paved with it)
+  double marking_wear = 0;  // 0..1, MarkingStyle::wear (the WEAR variant of the paint)
   std::uint32_t seed = 0;
   std::vector<Eigen::Vector3d> road_points;  // lane shape points: ground height under signs
 
@@ -622,6 +626,7 @@ struct Renderer::Impl {
     if (features & kLights) defines += "#define LIGHTS\n";
     if (features & kRain) defines += "#define RAIN\n";
     if (features & kTunnels) defines += "#define TUNNELS\n";
+    if (features & kWear) defines += "#define WEAR\n";
     const std::string name =
         std::string(kKindDefine[kind]) + " program (features " + std::to_string(features) + ")";
     using namespace shaders;
@@ -953,7 +958,7 @@ struct Renderer::Impl {
     frame.tunnel[0] = static_cast<float>(tunnel_light * 1.0);
     frame.tunnel[1] = static_cast<float>(tunnel_light * 0.88);
     frame.tunnel[2] = static_cast<float>(tunnel_light * 0.70);
-    frame.tunnel[3] = 0.0f;
+    frame.tunnel[3] = static_cast<float>(marking_wear);
     frame.ints[0] = seed;
 
     unsigned features = 0;
@@ -1106,8 +1111,11 @@ void Renderer::setScene(const sim::RoadNetwork& net, const sim::MarkingStyle& st
   SurfaceAlbedo albedo;
   albedo.asphalt = impl_->params.asphalt_albedo;
   albedo.ground = impl_->params.ground_albedo;
-  const SceneMesh mesh = buildSceneMesh(net, style, albedo, impl_->params.ground_margin_m);
+  const SceneMesh mesh = buildSceneMesh(net, style, albedo, impl_->params.ground_margin_m, seed);
   Impl& m = *impl_;
+  m.scene_mesh = mesh;
+  m.road_albedo = style.road_albedo ? *style.road_albedo : albedo.asphalt;
+  m.marking_wear = std::clamp(style.wear, 0.0, 1.0);
   m.makeCurrent();
   glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)),
@@ -1126,6 +1134,8 @@ void Renderer::setScene(const sim::RoadNetwork& net, const sim::MarkingStyle& st
   m.markings = mesh.markings;
   m.asphalt = mesh.asphalt;
   m.ground = mesh.ground;
+  m.patches = mesh.patches;
+  m.shoulders = IndexRange{};
   m.seed = seed;
   m.road_points.clear();
   for (const auto& l : net.lanes)
@@ -1139,6 +1149,23 @@ void Renderer::setScene(const sim::RoadNetwork& net, const sim::MarkingStyle& st
 void Renderer::setWorld(const sim::Scenery& scenery, const std::vector<sim::SignInstance>& signs) {
   Impl& m = *impl_;
   const WorldMesh mesh = buildWorldMesh(scenery, signs, m.origin, m.road_points);
+  if (!scenery.shoulders.empty() || m.shoulders.count > 0) {
+    // Shoulders are road surface: re-upload the road mesh with them appended.
+    SceneMesh road = m.scene_mesh;
+    appendShoulders(road, scenery.shoulders, m.road_albedo);
+    m.makeCurrent();
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(road.vertices.size() * sizeof(MeshVertex)),
+                 road.vertices.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindVertexArray(m.scene_vao);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(road.indices.size() * sizeof(std::uint32_t)),
+                 road.indices.data(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
+    m.shoulders = road.shoulders;
+  }
   // Sign pictures, one layer per class and wear (each class drawn once).
   std::vector<cv::Mat> pictures;
   std::vector<std::pair<int, cv::Mat>> drawn;
@@ -1288,17 +1315,23 @@ void Renderer::renderPass(const sim::PinholeCamera& camera, const sim::Lighting&
   glPolygonOffset(kAsphaltOffset[0], kAsphaltOffset[1]);
   glUseProgram(m.surfaceProgram(kAsphalt, features));
   m.drawRange(m.asphalt);
+  m.drawRange(m.shoulders);
   glDisable(GL_POLYGON_OFFSET_FILL);
   glUseProgram(m.surfaceProgram(kGround, features));
   m.drawRange(m.ground);
   if (ids) glDrawBuffers(2, colour_only);
   glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(kMarkingOffset[0], kMarkingOffset[1]);
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_FALSE);
+  if (m.patches.count > 0) {  // patched asphalt: opaque decals over the road, under the paint
+    glPolygonOffset(kPatchOffset[0], kPatchOffset[1]);
+    glUseProgram(m.surfaceProgram(kAsphalt, features));
+    m.drawRange(m.patches);
+  }
+  glPolygonOffset(kMarkingOffset[0], kMarkingOffset[1]);
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
-  glUseProgram(m.surfaceProgram(kMarking, features));
+  glUseProgram(m.surfaceProgram(kMarking, features | (m.marking_wear > 0 ? kWear : 0u)));
   m.drawRange(m.markings);
   glDisable(GL_BLEND);
   glDisable(GL_POLYGON_OFFSET_FILL);
@@ -1376,6 +1409,7 @@ void Renderer::renderIds(const sim::PinholeCamera& camera,
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(kAsphaltOffset[0], kAsphaltOffset[1]);
   m.drawRange(m.asphalt);
+  m.drawRange(m.shoulders);
   glDisable(GL_POLYGON_OFFSET_FILL);
   m.drawRange(m.ground);
   glBindVertexArray(0);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -909,8 +910,113 @@ std::vector<std::vector<Eigen::Vector3d>> dashPieces(const std::vector<Eigen::Ve
   return out;
 }
 
+namespace {
+
+// Seeded streams of the marking wear (ours), apart from everything else drawn from the seed.
+constexpr std::uint32_t kStreamMissingPaint = 0x3A11F00Du;
+constexpr std::uint32_t kStreamPatches = 0x9A7C4E5u;
+
+double uniformIn(std::mt19937& rng, double a, double b) {
+  return a + (b - a) * (static_cast<double>(rng()) / 4294967296.0);
+}
+
+/// The part of a polyline between arc lengths s0 and s1.
+std::vector<Eigen::Vector3d> subLine(const std::vector<Eigen::Vector3d>& line,
+                                     const std::vector<double>& cum, double s0, double s1) {
+  std::vector<Eigen::Vector3d> out;
+  const auto at = [&](double s) {
+    size_t i = 0;
+    while (i + 2 < line.size() && cum[i + 1] < s) ++i;
+    const double len = cum[i + 1] - cum[i];
+    const double t = len > 0 ? std::clamp((s - cum[i]) / len, 0.0, 1.0) : 0.0;
+    return Eigen::Vector3d(line[i] + t * (line[i + 1] - line[i]));
+  };
+  out.push_back(at(s0));
+  for (size_t i = 1; i + 1 < line.size(); ++i)
+    if (cum[i] > s0 && cum[i] < s1) out.push_back(line[i]);
+  out.push_back(at(s1));
+  return out;
+}
+
+/// Painted pieces of one marking line with `missing` of them left out: each dash is kept or
+/// dropped; a solid line is cut into pieces of 3-10 m first. missing 0 leaves pieces as they are.
+std::vector<std::vector<Eigen::Vector3d>> paintedPieces(
+    std::vector<std::vector<Eigen::Vector3d>> pieces, bool dashed, double missing,
+    std::mt19937& rng) {
+  if (!(missing > 0)) return pieces;
+  if (!dashed) {
+    std::vector<std::vector<Eigen::Vector3d>> cut;
+    for (const auto& line : pieces) {
+      if (line.size() < 2) continue;
+      std::vector<double> cum(line.size(), 0.0);
+      for (size_t i = 1; i < line.size(); ++i) cum[i] = cum[i - 1] + (line[i] - line[i - 1]).norm();
+      for (double s = 0; s < cum.back();) {
+        const double e = std::min(cum.back(), s + uniformIn(rng, 3.0, 10.0));
+        cut.push_back(subLine(line, cum, s, e));
+        s = e;
+      }
+    }
+    pieces = std::move(cut);
+  }
+  std::vector<std::vector<Eigen::Vector3d>> kept;
+  for (auto& piece : pieces)
+    if (uniformIn(rng, 0.0, 1.0) >= missing) kept.push_back(std::move(piece));
+  return kept;
+}
+
+/// Patched asphalt: per lane, about per_km rectangles per km (seeded), 1.5-8 m long, 0.8 m to
+/// 1.2 lane widths wide, up to 0.6 lane widths off its centre (so some cross the lines), darker
+/// (x 0.55-0.85) or lighter (x 1.3-1.8) than the road.
+void addPatches(MeshBuilder& mb, const sim::RoadNetwork& net, double per_km, const sim::Rgb& road,
+                std::uint32_t seed) {
+  if (!(per_km > 0)) return;
+  std::mt19937 rng(seed ^ kStreamPatches);
+  for (const auto& lane : net.lanes) {
+    if (lane.shape.size() < 2) continue;
+    std::vector<double> cum(lane.shape.size(), 0.0);
+    for (size_t i = 1; i < lane.shape.size(); ++i)
+      cum[i] = cum[i - 1] + (lane.shape[i] - lane.shape[i - 1]).head<2>().norm();
+    const double expected = per_km * cum.back() / 1000.0;
+    const int n = static_cast<int>(std::floor(expected + uniformIn(rng, 0.0, 1.0)));
+    for (int k = 0; k < n; ++k) {
+      const double s = uniformIn(rng, 0.0, cum.back());
+      const double len = uniformIn(rng, 1.5, 8.0);
+      const double width = uniformIn(rng, 0.8, 1.2 * lane.width_m);
+      const double off = uniformIn(rng, -0.6, 0.6) * lane.width_m;
+      const bool darker = uniformIn(rng, 0.0, 1.0) < 0.5;
+      const double f = darker ? uniformIn(rng, 0.55, 0.85) : uniformIn(rng, 1.3, 1.8);
+      const auto mid =
+          subLine(lane.shape, cum, std::max(0.0, s - 0.01), std::min(cum.back(), s + 0.01));
+      Eigen::Vector2d t = (mid.back() - mid.front()).head<2>();
+      if (t.norm() < 1e-9) continue;
+      t.normalize();
+      const Eigen::Vector2d l(-t.y(), t.x());
+      const Eigen::Vector3d c = mid.front();
+      std::vector<Eigen::Vector3d> outline;
+      for (const auto& [a, b] : std::vector<std::pair<double, double>>{
+               {-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}) {
+        Eigen::Vector3d p = c;
+        p.head<2>() += a * len * t + (off + b * width) * l;
+        outline.push_back(p);
+      }
+      sim::Rgb colour;
+      for (size_t i = 0; i < 3; ++i) colour[i] = static_cast<float>(std::min(1.0, road[i] * f));
+      mb.addPolygon(outline, colour);
+    }
+  }
+}
+
+sim::Rgb mixRgb(const sim::Rgb& a, const sim::Rgb& b, double t) {
+  sim::Rgb out;
+  for (size_t k = 0; k < 3; ++k) out[k] = static_cast<float>((1 - t) * a[k] + t * b[k]);
+  return out;
+}
+
+}  // namespace
+
 SceneMesh buildSceneMesh(const sim::RoadNetwork& net, const sim::MarkingStyle& style,
-                         const SurfaceAlbedo& albedo, double ground_margin_m) {
+                         const SurfaceAlbedo& albedo_in, double ground_margin_m,
+                         std::uint32_t seed) {
   if (!(ground_margin_m >= 0)) throw std::invalid_argument("buildSceneMesh: negative margin");
   // Bounding box of everything drawn.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -928,6 +1034,9 @@ SceneMesh buildSceneMesh(const sim::RoadNetwork& net, const sim::MarkingStyle& s
   if (!(lo.x() <= hi.x())) lo = hi = Eigen::Vector3d::Zero();
   const Eigen::Vector3d origin((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, 0.0);
 
+  SurfaceAlbedo albedo = albedo_in;
+  if (style.road_albedo) albedo.asphalt = *style.road_albedo;
+  std::mt19937 missing_rng(seed ^ kStreamMissingPaint);
   MeshBuilder mb(origin);
   for (const auto& b : net.boundaries) {
     sim::Rgb colour = style.colour;
@@ -946,11 +1055,16 @@ SceneMesh buildSceneMesh(const sim::RoadNetwork& net, const sim::MarkingStyle& s
         break;
     }
     const double half = style.line_width_m / 2;
-    if (dashed) {
-      for (const auto& piece : dashPieces(b.polyline, style.dash_length_m, style.gap_length_m))
-        mb.addStrip(piece, half, colour, true);
-    } else {
-      mb.addStrip(b.polyline, half, colour, true);
+    if (style.fade > 0) colour = mixRgb(colour, albedo.asphalt, std::min(style.fade, 1.0));
+    // A double centre line: two stripes double_gap_m apart (clear), centred on the boundary.
+    std::vector<double> offsets = {0.0};
+    if (b.type == sim::MarkingType::kCentre && style.double_centre)
+      offsets = {style.double_gap_m / 2 + half, -(style.double_gap_m / 2 + half)};
+    const auto pieces = dashed ? dashPieces(b.polyline, style.dash_length_m, style.gap_length_m)
+                               : std::vector<std::vector<Eigen::Vector3d>>{b.polyline};
+    for (const auto& piece : paintedPieces(pieces, dashed, style.missing, missing_rng)) {
+      for (const double off : offsets)
+        mb.addStrip(off == 0.0 ? piece : sim::offsetPolyline(piece, off), half, colour, true);
     }
   }
   const IndexRange markings = mb.closeRange();
@@ -960,13 +1074,31 @@ SceneMesh buildSceneMesh(const sim::RoadNetwork& net, const sim::MarkingStyle& s
   const Eigen::Vector2d margin = Eigen::Vector2d::Constant(ground_margin_m);
   mb.addGrid(lo.head<2>() - margin, hi.head<2>() + margin, lo.z() - kGroundDropM, albedo.ground);
   const IndexRange ground = mb.closeRange();
+  addPatches(mb, net, style.patches_per_km, albedo.asphalt, seed);
+  const IndexRange patches = mb.closeRange();
 
   SceneMesh mesh = std::move(mb.mesh());
   mesh.origin = origin;
   mesh.markings = markings;
   mesh.asphalt = asphalt;
   mesh.ground = ground;
+  mesh.patches = patches;
   return mesh;
+}
+
+void appendShoulders(SceneMesh& mesh, const std::vector<sim::RoadsideStrip>& strips,
+                     const sim::Rgb& albedo) {
+  MeshBuilder mb(mesh.origin);
+  mb.mesh() = std::move(mesh);
+  mb.closeRange();  // start a new range after what the mesh holds
+  for (const auto& st : strips) {
+    if (st.left_m.size() < 2 || st.right_m.size() != st.left_m.size()) continue;
+    for (size_t i = 0; i + 1 < st.left_m.size(); ++i)
+      mb.addPolygon({st.left_m[i], st.right_m[i], st.right_m[i + 1], st.left_m[i + 1]}, albedo);
+  }
+  const IndexRange shoulders = mb.closeRange();
+  mesh = std::move(mb.mesh());
+  mesh.shoulders = shoulders;
 }
 
 WorldMesh buildWorldMesh(const sim::Scenery& scenery, const std::vector<sim::SignInstance>& signs,

@@ -32,7 +32,7 @@ layout(std140) uniform Frame {
   vec4 u_lamps[8];       // xyz street lamp; w intensity (0 = unused)
   vec4 u_misc;           // x lamp count, y PCF offset (texture units), z vehicle lights, w unused
   vec4 u_noise;          // xy noise lattice offset (m), z marking widening (m per m), w normal offset (m)
-  vec4 u_tunnel;         // rgb light inside tunnels (before exposure), w unused
+  vec4 u_tunnel;         // rgb light inside tunnels (before exposure), w marking wear 0..1
   uvec4 u_ints;          // x surface-texture seed
 };
 )";
@@ -409,7 +409,19 @@ void main() {
 #ifdef MARKING
   {  // box-filtered coverage of the pixel across the stripe |across| <= 1
     float f = max(length(vec2(dFdx(v_across), dFdy(v_across))), 1e-6);
+#ifdef WEAR
+    // Worn paint (ours): the stripe thinned by up to 35 % (slow noise along it) and holes where
+    // blotchy noise falls below a level that rises with the wear (u_tunnel.w).
+    float wear = u_tunnel.w;
+    float edge = 1.0 - 0.35 * wear * (0.5 + 0.5 * octave(p, footprint, 1.5, 21u));
+    float hole = 0.5 + 0.5 * (0.65 * octave(p, footprint, 0.4, 22u) +
+                              0.35 * octave(p, footprint, 0.1, 23u));
+    float keep = smoothstep(0.8 * wear - 0.1, 0.8 * wear + 0.02, hole);
+    alpha = keep * clamp((min(v_across + 0.5 * f, edge) - max(v_across - 0.5 * f, -edge)) / f,
+                         0.0, 1.0);
+#else
     alpha = clamp((min(v_across + 0.5 * f, 1.0) - max(v_across - 0.5 * f, -1.0)) / f, 0.0, 1.0);
+#endif
   }
 #endif
   o_colour = finish(c, v_position, alpha);

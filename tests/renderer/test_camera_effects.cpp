@@ -622,5 +622,95 @@ TEST(CameraEffects, Timing) {
   RecordProperty("noise_only_ms", std::to_string(noise_ms));
 }
 
+/// Mean level of a flat grey frame after the effects.
+double throughColourMean(const sim::SensorParams& p, int level) {
+  CameraEffects fx(p, camera(), 1);
+  cv::Mat img = flat(level);
+  fx.apply(img, {});
+  return cv::mean(img)[0];
+}
+
+// ---------------------------------------------------------------------------------------------
+// Colour: cast, saturation, black level, gamma (stage 5)
+
+/// One frame of a flat BGR colour through effects with the given sensor parameters.
+cv::Vec3b throughColour(const sim::SensorParams& p, const cv::Vec3b& in) {
+  CameraEffects fx(p, camera(), 1);
+  cv::Mat img(kH, kW, CV_8UC3, cv::Scalar(in[0], in[1], in[2]));
+  fx.apply(img, {});
+  // Flat in, flat out: every pixel the same.
+  cv::Mat first(kH, kW, CV_8UC3,
+                cv::Scalar(img.at<cv::Vec3b>(0, 0)[0], img.at<cv::Vec3b>(0, 0)[1],
+                           img.at<cv::Vec3b>(0, 0)[2]));
+  EXPECT_EQ(cv::norm(img, first, cv::NORM_INF), 0.0);
+  return img.at<cv::Vec3b>(kH / 2, kW / 2);
+}
+
+TEST(CameraColour, NeutralValuesLeaveTheFrameAndAreInactive) {
+  const sim::SensorParams p;
+  EXPECT_FALSE(CameraEffects(p, camera(), 1).active());
+  const cv::Mat in = textured();
+  cv::Mat out = in.clone();
+  CameraEffects(p, camera(), 1).apply(out, {});
+  EXPECT_EQ(cv::norm(in, out, cv::NORM_INF), 0.0);
+  sim::SensorParams g;
+  g.gamma = 1.5;
+  EXPECT_TRUE(CameraEffects(g, camera(), 1).active());
+}
+
+TEST(CameraColour, CastMultipliesEachChannel) {
+  sim::SensorParams p;
+  p.colour_cast = {1.5, 1.0, 0.5};                          // r, g, b
+  const cv::Vec3b out = throughColour(p, {200, 100, 100});  // B, G, R
+  EXPECT_EQ(out, cv::Vec3b(100, 100, 150));
+  EXPECT_EQ(throughColour(p, {10, 10, 200})[2], 255);  // saturates
+}
+
+TEST(CameraColour, SaturationScalesAboutTheLuma) {
+  sim::SensorParams p;
+  p.saturation = 0.0;
+  const cv::Vec3b in(40, 120, 200);  // B, G, R
+  const double y = 0.114 * 40 + 0.587 * 120 + 0.299 * 200;
+  const cv::Vec3b grey = throughColour(p, in);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(grey[c], y, 0.51);
+  p.saturation = 1.5;
+  const cv::Vec3b vivid = throughColour(p, in);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(vivid[c], std::clamp(y + 1.5 * (in[c] - y), 0.0, 255.0), 0.51);
+}
+
+TEST(CameraColour, BlackLevelLiftsEveryLevel) {
+  sim::SensorParams p;
+  p.black_level = 20;
+  EXPECT_EQ(throughColour(p, {0, 0, 0}), cv::Vec3b(20, 20, 20));
+  EXPECT_EQ(throughColour(p, {100, 7, 250}), cv::Vec3b(120, 27, 255));
+}
+
+TEST(CameraColour, GammaFollowsTheFormulaOnEveryLevel) {
+  for (const double gamma : {0.5, 2.2}) {
+    sim::SensorParams p;
+    p.gamma = gamma;
+    for (const int v : {0, 1, 30, 64, 128, 200, 255}) {
+      const double want = 255.0 * std::pow(v / 255.0, 1.0 / gamma);
+      const cv::Vec3b out = throughColour(p, cv::Vec3b(v, v, v));
+      EXPECT_NEAR(out[0], want, 0.5) << "gamma " << gamma << " level " << v;
+      EXPECT_EQ(out[0], out[2]);
+    }
+  }
+}
+
+// Runs after the noise and before the JPEG: the lifted black is there before compression
+// (a JPEG of black plus 30 stays near 30) and the noise is lifted with it.
+TEST(CameraColour, RunsAfterTheNoiseAndBeforeTheJpeg) {
+  sim::SensorParams p;
+  p.black_level = 30;
+  p.jpeg_quality = 90;
+  EXPECT_NEAR(throughColourMean(p, 0), 30.0, 1.0);
+  p.jpeg_quality = 0;
+  p.noise_sigma = 4;
+  // Black with noise clips at 0 first (mean about sigma / sqrt(2 pi)), then is lifted by 30.
+  EXPECT_NEAR(throughColourMean(p, 0), 30.0 + 4.0 / std::sqrt(2 * M_PI), 0.3);
+}
+
 }  // namespace
 }  // namespace ades::renderer

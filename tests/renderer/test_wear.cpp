@@ -8,11 +8,13 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "ades/renderer/renderer.hpp"
+#include "ades/renderer/scene_mesh.hpp"
 #include "ades/renderer/sign_textures.hpp"
 #include "ades/sim/sign_catalog.hpp"
 #include "test_scenes.hpp"
@@ -448,6 +450,196 @@ TEST(WornSignRendered, BacklitFaceIsDarkAgainstTheSky) {
   }
   EXPECT_LT(face[1], 0.75 * face[0]) << "backlit " << face[1] << " front-lit " << face[0];
   EXPECT_LT(face[1], sky - 25.0) << "backlit face " << face[1] << " sky " << sky;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Worn markings
+
+/// Marking vertices of a mesh (in its markings range), as world points with their albedo.
+std::vector<std::pair<Eigen::Vector3d, sim::Rgb>> paintVertices(const SceneMesh& m) {
+  std::vector<std::pair<Eigen::Vector3d, sim::Rgb>> out;
+  for (std::uint32_t k = 0; k < m.markings.count; ++k) {
+    const MeshVertex& v = m.vertices[m.indices[m.markings.first + k]];
+    out.emplace_back(m.origin + Eigen::Vector3d(v.position[0], v.position[1], v.position[2]),
+                     v.albedo);
+  }
+  return out;
+}
+
+TEST(WornMarkings, MissingOneLeavesNoPaintAndAHalfLeavesAboutHalf) {
+  const sim::RoadNetwork net = test::straightRoad(2000.0);
+  sim::MarkingStyle style = sim::markingPreset("dashed_centre");
+  const SceneMesh full = buildSceneMesh(net, style, {}, 100.0, 5);
+  style.missing = 1.0;
+  EXPECT_EQ(buildSceneMesh(net, style, {}, 100.0, 5).markings.count, 0u);
+  // Half: the painted length of every line is about half (dashes and 3-10 m solid pieces).
+  style.missing = 0.5;
+  const SceneMesh half = buildSceneMesh(net, style, {}, 100.0, 5);
+  const auto length = [](const SceneMesh& m) {
+    double area = 0;  // of the stripes, m^2
+    for (std::uint32_t k = 0; k + 2 < m.markings.count; k += 3) {
+      const auto p = [&](std::uint32_t i) {
+        const auto& q = m.vertices[m.indices[m.markings.first + k + i]].position;
+        return Eigen::Vector3d(q[0], q[1], q[2]);
+      };
+      area += 0.5 * (p(1) - p(0)).cross(p(2) - p(0)).norm();
+    }
+    return area;
+  };
+  EXPECT_NEAR(length(half) / length(full), 0.5, 0.06);
+  // Seeded: the same seed, the same pieces; another seed, others.
+  EXPECT_EQ(buildSceneMesh(net, style, {}, 100.0, 5).markings.count, half.markings.count);
+  EXPECT_NE(length(buildSceneMesh(net, style, {}, 100.0, 6)), length(half));
+}
+
+TEST(WornMarkings, DoubleCentreIsTwoStripesAtTheGap) {
+  const sim::RoadNetwork net = test::straightRoad(200.0);
+  sim::MarkingStyle style;
+  style.centre_colour = {0.8f, 0.6f, 0.1f};
+  style.double_centre = true;
+  style.double_gap_m = 0.2;
+  std::set<long> ys;  // centre-colour vertices' y, in mm
+  for (const auto& [p, a] : paintVertices(buildSceneMesh(net, style, {}, 10.0)))
+    if (a == style.centre_colour) ys.insert(std::lround(p.y() * 1000));
+  // Stripes 0.15 m wide with a 0.2 m gap: edges at +-0.1 and +-0.25 m.
+  EXPECT_EQ(ys, (std::set<long>{-250, -100, 100, 250}));
+}
+
+TEST(WornMarkings, FadeColourAndRoadAlbedoSetTheAlbedos) {
+  const sim::RoadNetwork net = test::straightRoad(200.0);
+  sim::MarkingStyle style;
+  style.colour = {0.9f, 0.9f, 0.5f};
+  style.road_albedo = sim::Rgb{0.3f, 0.3f, 0.3f};
+  style.fade = 0.5;
+  const SceneMesh m = buildSceneMesh(net, style, {}, 10.0);
+  const sim::Rgb faded = {0.6f, 0.6f, 0.4f};
+  int edge = 0;
+  for (const auto& [p, a] : paintVertices(m)) {
+    if (std::abs(p.y()) < 1.0) continue;  // the centre line
+    ++edge;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(a[static_cast<size_t>(c)], faded[static_cast<size_t>(c)], 1e-6);
+  }
+  EXPECT_GT(edge, 0);
+  const MeshVertex& asphalt = m.vertices[m.indices[m.asphalt.first]];
+  EXPECT_EQ(asphalt.albedo, (sim::Rgb{0.3f, 0.3f, 0.3f}));
+}
+
+TEST(WornMarkings, PatchesFollowTheirDensity) {
+  const sim::RoadNetwork net = test::straightRoad(2000.0);  // 4 km of lane
+  sim::MarkingStyle style;
+  EXPECT_EQ(buildSceneMesh(net, style, {}, 10.0, 3).patches.count, 0u);
+  style.patches_per_km = 20;
+  const SceneMesh m = buildSceneMesh(net, style, {}, 10.0, 3);
+  const double n = m.patches.count / 6.0;  // two triangles each
+  EXPECT_NEAR(n, 80.0, 3.0);
+  int darker = 0;
+  for (std::uint32_t k = 0; k < m.patches.count; k += 6) {
+    const float a = m.vertices[m.indices[m.patches.first + k]].albedo[0];
+    EXPECT_TRUE(a < 0.085f * 0.86f || a > 0.085f * 1.29f) << a;
+    darker += a < 0.085f;
+  }
+  EXPECT_GT(darker, 20);
+  EXPECT_LT(darker, 60);
+}
+
+/// Brightness above the asphalt (each row's median) in the rows 40-80 px above the frame
+/// bottom: a measure of the painted area seen.
+double paintSeen(const sim::MarkingStyle& style, std::uint32_t seed = 2) {
+  const sim::RoadNetwork net = test::straightRoad(400.0);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  Renderer r(cam.params());
+  r.setScene(net, style, seed);
+  r.setWorld(sim::Scenery{}, {});
+  sim::Lighting l;
+  l.shadows = false;
+  cv::Mat bgr;
+  r.render(cam, l, bgr);
+  double sum = 0;
+  for (int y = bgr.rows - 80; y < bgr.rows - 40; ++y) {
+    std::vector<double> row;
+    for (int x = 0; x < bgr.cols; ++x) row.push_back(grey3(bgr, y, x));
+    std::vector<double> sorted = row;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double road = sorted[sorted.size() / 2];  // the asphalt
+    for (const double g : row) sum += std::max(0.0, g - road - 25.0);
+  }
+  return sum;
+}
+
+TEST(WornMarkingsRendered, WearErodesAndMissingRemovesThePaint) {
+  sim::MarkingStyle style;
+  const double fresh = paintSeen(style);
+  ASSERT_GT(fresh, 10000.0);
+  style.wear = 0.8;
+  const double worn = paintSeen(style);
+  EXPECT_LT(worn, 0.75 * fresh) << fresh << " -> " << worn;
+  EXPECT_GT(worn, 0.05 * fresh);
+  style.wear = 0.0;
+  style.missing = 1.0;
+  EXPECT_LT(paintSeen(style), 0.01 * fresh);
+}
+
+// A light concrete road leaves the white paint little contrast.
+TEST(WornMarkingsRendered, LightRoadAlbedoLowersTheContrast) {
+  const sim::RoadNetwork net = test::straightRoad(400.0);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  double contrast[2];
+  for (const int k : {0, 1}) {
+    sim::MarkingStyle style;
+    if (k) style.road_albedo = sim::Rgb{0.45f, 0.45f, 0.43f};
+    Renderer r(cam.params());
+    r.setScene(net, style, 1);
+    r.setWorld(sim::Scenery{}, {});
+    sim::Lighting l;
+    l.shadows = false;
+    cv::Mat bgr;
+    r.render(cam, l, bgr);
+    // Row 250: the brightest pixel (paint) against the median (asphalt).
+    std::vector<double> row;
+    for (int x = 0; x < bgr.cols; ++x) row.push_back(grey3(bgr, 250, x));
+    std::sort(row.begin(), row.end());
+    contrast[k] = row.back() / row[row.size() / 2];
+  }
+  EXPECT_GT(contrast[0], 2.5);
+  EXPECT_LT(contrast[1], 1.5);
+}
+
+// A shoulder strip is paved like the road: grey asphalt where the verge's grass was; the ID
+// buffer keeps it road (0).
+TEST(Shoulders, ArePavedAsRoad) {
+  const sim::RoadNetwork net = test::straightRoad(400.0);
+  sim::PinholeCamera cam{sim::CameraParams{}};
+  cam.setVehiclePose(test::straightRoadPose(50.0));
+  sim::RoadsideStrip shoulder;
+  shoulder.height_m = 0.0;
+  for (double x = 0; x <= 400; x += 5) {
+    shoulder.left_m.emplace_back(x, -3.5, 0.0);
+    shoulder.right_m.emplace_back(x, -5.5, 0.0);
+  }
+  const auto uv = cam.project(Eigen::Vector3d(cam.position().x() + 12.0, -4.8, 0.0));
+  ASSERT_TRUE(uv.has_value());
+  const int col = static_cast<int>(uv->x()), row = static_cast<int>(uv->y());
+  cv::Vec3b px[2];
+  for (const int k : {0, 1}) {
+    sim::Scenery scenery;
+    if (k) scenery.shoulders = {shoulder};
+    Renderer r(cam.params());
+    r.setScene(net, sim::MarkingStyle{}, 1);
+    r.setWorld(scenery, {});
+    sim::Lighting l;
+    l.shadows = false;
+    cv::Mat bgr, ids;
+    r.renderWithIds(cam, l, {}, bgr, ids);
+    px[k] = bgr.at<cv::Vec3b>(row, col);
+    EXPECT_EQ(ids.at<int>(row, col), 0);
+  }
+  // Grass has little blue; asphalt is neutral grey.
+  EXPECT_GT(px[0][1], px[0][0] + 20) << "grass without a shoulder: " << px[0];
+  EXPECT_LT(std::abs(px[1][1] - px[1][0]), 8) << "grey asphalt with it: " << px[1];
+  EXPECT_LT(std::abs(px[1][2] - px[1][0]), 8) << "grey asphalt with it: " << px[1];
 }
 
 }  // namespace

@@ -25,8 +25,14 @@
 ///     gain scales only the noise (the render's exposure already sets the brightness). The
 ///     normal deviates are a 65536-entry table of normal quantiles indexed by 16-bit slices of
 ///     a splitmix64 stream seeded from the std::mt19937 (seed): same seed, same frames.
-///  5. JPEG round trip at jpeg_quality (1..100).
-///  6. Auto exposure: the meter is the log-average (geometric mean) of the linear luminance
+///  5. Colour (ours; on the 8-bit image after the noise, before the JPEG, as a camera's ISP
+///     does): each channel times colour_cast (r, g, b), then the saturation about the Rec. 601
+///     luma Y = 0.299 R + 0.587 G + 0.114 B of those values (c -> Y + saturation (c - Y)), plus
+///     black_level, rounded and saturated to 8 bits; then gamma through a 256-entry table,
+///     255 (v / 255)^(1 / gamma) rounded. Each part is skipped at its neutral value (cast 1,
+///     saturation 1, black level 0, gamma 1).
+///  6. JPEG round trip at jpeg_quality (1..100).
+///  7. Auto exposure: the meter is the log-average (geometric mean) of the linear luminance
 ///     Y = 0.2126 R + 0.7152 G + 0.0722 B (sRGB decoded, each pixel floored at 1e-3) over the
 ///     road region: the lower half of the output frame without its outer eighths left and right
 ///     (every second row and column). The sky is left out because it would set the exposure
@@ -79,8 +85,9 @@ class CameraEffects {
   const Eigen::Vector2d& focusOfExpansion() const { return foe_; }
   /// Exposure multiplier to render the next frame with (auto exposure); 1 when off.
   double exposure() const { return exposure_; }
-  /// Applies motion blur, vignetting, lens distortion, noise and JPEG to bgr (CV_8UC3, camera
-  /// size, else std::invalid_argument) in place, and updates the auto-exposure state from it.
+  /// Applies motion blur, vignetting, lens distortion, noise, colour and JPEG to bgr (CV_8UC3,
+  /// camera size, else std::invalid_argument) in place, and updates the auto-exposure state from
+  /// it.
   void apply(cv::Mat& bgr, const EffectInputs& in);
   /// Applies the lens distortion (nearest neighbour) to an ID buffer of the same view, so it
   /// lines up with the output frame and with PinholeCamera::project().
@@ -96,6 +103,8 @@ class CameraEffects {
   void applyVignette();
   void addNoise();
   void updateExposure(const cv::Mat& bgr, double dt_s);
+  /// Stage 5: colour cast, saturation, black level and gamma, in place on CV_8UC3.
+  void applyColour(cv::Mat& bgr) const;
 
   sim::SensorParams p_;
   int width_ = 0, height_ = 0;  ///< px, frame size
@@ -117,8 +126,10 @@ class CameraEffects {
   std::vector<int> blur_x0_;     ///< motion blur: per output column, 3 x left source column
   std::vector<float> blur_wx_;   ///< motion blur: per output column, weight of the right one
   std::vector<float> blur_row_;  ///< motion blur: one vertically interpolated source row
-  std::array<float, 256> noise_std_{};  ///< 8-bit levels, noise std by signal level
-  std::array<float, 256> linear_{};     ///< 8-bit sRGB level to linear 0..1
+  std::array<float, 256> noise_std_{};   ///< 8-bit levels, noise std by signal level
+  std::array<float, 256> linear_{};      ///< 8-bit sRGB level to linear 0..1
+  bool colour_mix_ = false;              ///< cast, saturation or black level set
+  std::vector<std::uint8_t> gamma_lut_;  ///< 256 entries when gamma != 1, else empty
   std::vector<int> jpeg_params_;
   std::vector<std::uint8_t> jpeg_buf_;
 };

@@ -45,6 +45,9 @@ struct SceneMesh {
   IndexRange markings;                 ///< painted lines (stripes with lateral/across set)
   IndexRange asphalt;                  ///< lanes and junctions
   IndexRange ground;                   ///< grid under everything, network bbox + margin
+  /// Patched asphalt (MarkingStyle::patches_per_km): quads drawn over the asphalt, under paint
+  IndexRange patches;
+  IndexRange shoulders;  ///< asphalt shoulders (appendShoulders), drawn as asphalt
 };
 
 /// Ear-clipping triangulation of a simple polygon in either orientation. A closing point equal
@@ -66,8 +69,23 @@ std::vector<std::vector<Eigen::Vector3d>> dashPieces(const std::vector<Eigen::Ve
 /// style.centre_dashed, kNone nothing). Markings lie in the road surface (no lift, so they
 /// project exactly where the boundary does); the renderer draws them after the asphalt with a
 /// depth offset, widened by a pixel and blended by coverage. Long segments are split to <= 20 m.
+///
+/// Marking wear (all from seed, each on its own stream; off at the defaults, which give the mesh
+/// of a style without these fields): style.road_albedo replaces albedo.asphalt; paint colours
+/// are mixed toward the asphalt albedo by style.fade; style.missing leaves that share of the
+/// dashes, and of 3-10 m pieces of solid lines, unpainted; style.double_centre paints the
+/// centre line as two stripes double_gap_m apart (clear gap), centred on the boundary;
+/// style.patches_per_km adds patches (darker x 0.55-0.85 or lighter x 1.3-1.8 rectangles,
+/// 1.5-8 m long, 0.8 m to 1.2 lane widths wide, up to 0.6 lane widths off the lane centre).
+/// style.wear is the renderer's (a shader uniform).
 SceneMesh buildSceneMesh(const sim::RoadNetwork& net, const sim::MarkingStyle& style,
-                         const SurfaceAlbedo& albedo = {}, double ground_margin_m = 1000.0);
+                         const SurfaceAlbedo& albedo = {}, double ground_margin_m = 1000.0,
+                         std::uint32_t seed = 0);
+
+/// Appends asphalt shoulders (sim::Scenery::shoulders: quads between left_m and right_m, at
+/// their height) of the given albedo to a scene mesh as its `shoulders` range.
+void appendShoulders(SceneMesh& mesh, const std::vector<sim::RoadsideStrip>& strips,
+                     const sim::Rgb& albedo);
 
 /// One vertex of the object meshes (scenery, signs, vehicles) as uploaded to the GPU. All object
 /// surfaces are closed or one-sided and wound counter-clockwise seen from where their normal
