@@ -18,6 +18,8 @@ add_library(ades_harness
   src/sign_model_io.cpp
   src/confusion_image.cpp
   src/lane_bench.cpp
+  src/split_bench.cpp
+  src/clopper_pearson.cpp
   src/methods.cpp
   src/progress.cpp
 )
@@ -45,6 +47,9 @@ add_executable(ades
   src/cli/bench_chapter5_command.cpp
   src/cli/bench_lanes_command.cpp
   src/cli/bench_lighting_command.cpp
+  src/cli/bench_signs_command.cpp
+  src/cli/bench_classify_command.cpp
+  src/cli/split_bench_cli.cpp
 )
 target_link_libraries(ades PRIVATE ades::options ades::harness CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(ades PRIVATE ADES_SCENARIO_DIR="${ADES_SCENARIO_DIR}" ADES_MODEL_DIR="${ADES_MODEL_DIR}")

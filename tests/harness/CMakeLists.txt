@@ -23,3 +23,9 @@ ades_add_test(test_default_model SOURCES test_default_model.cpp LIBS ades::harne
 
 # Short drives compared with golden metrics.json files (ADES_REGENERATE_GOLDEN=1 rewrites them).
 ades_add_test(test_run_golden SOURCES test_run_golden.cpp LIBS ades::harness nlohmann_json::nlohmann_json)
+
+# The split benches: Clopper-Pearson intervals and pooling (library), the three commands (CLI).
+ades_add_test(test_clopper_pearson SOURCES test_clopper_pearson.cpp LIBS ades::harness)
+ades_add_test(test_split_bench SOURCES test_split_bench.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_split_bench PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
+add_dependencies(test_split_bench ades)

@@ -29,6 +29,8 @@ void addBenchChapter4Command(CLI::App& bench, int& exit_code);
 void addBenchChapter5Command(CLI::App& bench, int& exit_code);
 void addBenchLanesCommand(CLI::App& bench, int& exit_code);
 void addBenchLightingCommand(CLI::App& bench, int& exit_code);
+void addBenchSignsCommand(CLI::App& bench, int& exit_code);
+void addBenchClassifyCommand(CLI::App& bench, int& exit_code);
 
 /// "See docs/cli.md#<anchor>": the help of every command points to its documentation.
 std::string docsPointer(const std::string& anchor);
