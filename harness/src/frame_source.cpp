@@ -49,8 +49,10 @@ bool FrameSource::produce(SceneFrame& f) {
   world_->applyEffects(f.bgr);
   f.effects_ms = msSince(t);
   t = Clock::now();
-  f.lanes = ground_truth::computeLaneGroundTruth(world_->network(), f.camera, f.pose, f.ids,
-                                                 scenario_.markings);
+  ground_truth::LaneGroundTruth lanes = ground_truth::computeLaneGroundTruthViews(
+      world_->network(), f.camera, f.pose, f.ids, scenario_.markings);
+  f.lanes = std::move(lanes.roi);
+  f.lanes_full = std::move(lanes.full);
   f.signs = ground_truth::computeSignGroundTruth(world_->signs(), f.camera, f.ids);
   f.ground_truth_ms = msSince(t);
   ++produced_;

@@ -25,11 +25,12 @@ class ScenarioWorld;
 struct SceneFrame {
   long index = 0;
   sim::VehiclePose pose;
-  long vehicles = 0;          ///< other vehicles in the simulation
-  sim::PinholeCamera camera;  ///< placed on the ego for this frame
-  cv::Mat bgr;                ///< the output frame (after the sensor effects)
-  cv::Mat ids;                ///< the ID buffer, aligned with bgr
-  std::vector<ground_truth::LaneBoundaryGt> lanes;
+  long vehicles = 0;                                ///< other vehicles in the simulation
+  sim::PinholeCamera camera;                        ///< placed on the ego for this frame
+  cv::Mat bgr;                                      ///< the output frame (after the sensor effects)
+  cv::Mat ids;                                      ///< the ID buffer, aligned with bgr
+  std::vector<ground_truth::LaneBoundaryGt> lanes;  ///< the ROI truth, (r, θ) scoring
+  std::vector<ground_truth::LaneBoundaryGt> lanes_full;  ///< the full-lane truth, TuSimple, CULane
   std::vector<ground_truth::SignGt> signs;
   /// ms; render_ms covers the colour frame and the ID buffer, drawn in one pass
   double sim_ms = 0, render_ms = 0, effects_ms = 0, ground_truth_ms = 0;

@@ -41,7 +41,7 @@ void runLaneBench(const LaneBenchOptions& opt, std::ostream& os) {
   md << "| scenario | method | thesis (r, θ) F1 | TuSimple accuracy | TuSimple FP | TuSimple FN | "
         "CULane F1 | ms per frame (median) |\n|---|---|---|---|---|---|---|---|\n";
   csv << "scenario,method,thesis_f1,tusimple_accuracy,tusimple_fp,tusimple_fn,culane_f1,"
-         "ms_median\n";
+         "ms_median,tusimple_roi_accuracy\n";
   nlohmann::json j = nlohmann::json::array();
   for (const std::string& file : opt.scenarios) {
     const sim::Scenario sc = sim::loadScenario(file);
@@ -64,7 +64,7 @@ void runLaneBench(const LaneBenchOptions& opt, std::ostream& os) {
       csv << sc.name << ',' << name << ',' << fixed(t.thesis.f1(), 4) << ','
           << fixed(t.tusimple.accuracy(), 4) << ',' << fixed(t.tusimple.fp(), 4) << ','
           << fixed(t.tusimple.fn(), 4) << ',' << fixed(t.culane.f1(), 4) << ',' << fixed(ms, 4)
-          << '\n';
+          << ',' << fixed(t.tusimple_roi.accuracy(), 4) << '\n';
       j.push_back(
           {{"scenario", sc.name},
            {"method", name},
@@ -74,6 +74,10 @@ void runLaneBench(const LaneBenchOptions& opt, std::ostream& os) {
             {{"accuracy", num(t.tusimple.accuracy())},
              {"fp", num(t.tusimple.fp())},
              {"fn", num(t.tusimple.fn())}}},
+           {"tusimple_roi",
+            {{"accuracy", num(t.tusimple_roi.accuracy())},
+             {"fp", num(t.tusimple_roi.fp())},
+             {"fn", num(t.tusimple_roi.fn())}}},
            {"culane",
             {{"precision", num(t.culane.precision())},
              {"recall", num(t.culane.recall())},

@@ -26,7 +26,8 @@ class RunLoop {
         opt_(opt),
         lanes_(methods.lanes),
         frame_size_(sc.camera.width, sc.camera.height),
-        h_samples_(ground_truth::tusimpleHSamples(sc.camera.height)),
+        h_samples_(ground_truth::tusimpleFullHSamples(sc.camera.height)),
+        h_samples_roi_(ground_truth::tusimpleHSamples(sc.camera.height)),
         lane_scorer_(frame_size_, h_samples_) {
     res_.scenario = sc.name;
     res_.methods = methods;
@@ -91,6 +92,7 @@ class RunLoop {
     times_["effects"].push_back(f.effects_ms);
     times_["ground_truth"].push_back(f.ground_truth_ms);
     res_.gt_boundaries += static_cast<long>(f.lanes.size());
+    res_.gt_boundaries_full += static_cast<long>(f.lanes_full.size());
     res_.sign_views += static_cast<long>(f.signs.size());
     res_.sign_views_counted +=
         std::count_if(f.signs.begin(), f.signs.end(), [](const auto& g) { return g.counted; });
@@ -121,18 +123,21 @@ class RunLoop {
     times_["score"].push_back(msSince(t));
   }
 
-  // Every lane method three ways (the thesis' (r, θ) matching, TuSimple, CULane) and the
-  // lateral error of the ego lane's boundaries, on the same frame.
+  // Every lane method four ways and the lateral error of the ego lane's boundaries, on the same
+  // frame: the thesis' (r, θ) matching and TuSimple on the ROI's rows against the ROI truth;
+  // TuSimple on its own rows and CULane against the full-lane truth.
   void scoreLanes(const SceneFrame& f, const std::vector<LaneMethodOutput>& lanes) {
     const std::vector<ground_truth::LanePolyline> gt_lanes =
-        ground_truth::lanesFromGroundTruth(f.lanes);
+        ground_truth::fullLanesFromGroundTruth(f.lanes_full);
     const double ground_z = f.camera.position().z() - f.camera.params().mount_height_m;
     lane_scorer_.setGroundTruth(gt_lanes);  // its TuSimple xs and CULane masks, once a frame
     gt_x_ = lane_scorer_.gtTusimple();
+    gt_x_roi_ = ground_truth::tusimpleLanes(ground_truth::lanesFromGroundTruth(f.lanes),
+                                            h_samples_roi_, frame_size_.width);
     // The ego boundaries' points 10 m and 20 m ahead, back-projected once for every method.
-    ahead_.assign(f.lanes.size(), {});
-    for (size_t g = 0; g < f.lanes.size(); ++g)
-      if (f.lanes[g].bounds_ego)
+    ahead_.assign(f.lanes_full.size(), {});
+    for (size_t g = 0; g < f.lanes_full.size(); ++g)
+      if (f.lanes_full[g].bounds_ego)
         ahead_[g] = {ground_truth::lanePointAhead(gt_lanes[g], 10.0, f.camera, ground_z),
                      ground_truth::lanePointAhead(gt_lanes[g], 20.0, f.camera, ground_z)};
     lane_scores_.resize(lanes.size());
@@ -144,10 +149,13 @@ class RunLoop {
       const std::vector<ground_truth::LanePolyline>& pred = scorable(lanes[i].polylines);
       s.tusimple_x = ground_truth::tusimpleLanes(pred, h_samples_, frame_size_.width);
       m.tusimple.add(lane_scorer_.scoreTusimple(s.tusimple_x));
+      m.tusimple_roi.add(ground_truth::scoreTusimple(
+          ground_truth::tusimpleLanes(pred, h_samples_roi_, frame_size_.width), gt_x_roi_,
+          h_samples_roi_, frame_size_.width));
       const auto cu = lane_scorer_.scoreCulane(pred);
       m.culane.add(cu);
       for (const auto& [gi, pi] : cu.matches) {
-        if (!f.lanes[gi].bounds_ego) continue;
+        if (!f.lanes_full[gi].bounds_ego) continue;
         m.lateral_10m.push_back(
             ground_truth::lateralErrorMetres(ahead_[gi][0], pred[pi], f.camera, ground_z));
         m.lateral_20m.push_back(
@@ -173,11 +181,12 @@ class RunLoop {
   LaneMethodRunner lanes_;
   std::vector<SignRun> signs_;
   cv::Size frame_size_;
-  std::vector<int> h_samples_;
+  std::vector<int> h_samples_;      // px, TuSimple's own rows (the full-lane scores)
+  std::vector<int> h_samples_roi_;  // px, the ROI's rows (tusimple_roi)
   ground_truth::LaneFrameScorer lane_scorer_;
   std::vector<std::array<ground_truth::LanePointAhead, 2>> ahead_;
-  std::vector<ground_truth::LanePolyline> pred_;  // per gt lane: 10 m, 20 m
-  std::vector<std::vector<int>> gt_x_;
+  std::vector<ground_truth::LanePolyline> pred_;   // per gt lane: 10 m, 20 m
+  std::vector<std::vector<int>> gt_x_, gt_x_roi_;  // px, the truths' TuSimple xs
   std::vector<LaneFrameScores> lane_scores_;
   std::map<std::string, std::vector<double>> times_;
 };

@@ -19,7 +19,8 @@ namespace ades::harness {
 namespace {
 
 nlohmann::json groundTruthJson(const SceneFrame& f) {
-  nlohmann::json lj = nlohmann::json::array(), sj = nlohmann::json::array();
+  nlohmann::json lj = nlohmann::json::array(), fj = nlohmann::json::array(),
+                 sj = nlohmann::json::array();
   for (const auto& g : f.lanes)
     lj.push_back({{"id", g.boundary_id},
                   {"type", sim::toString(g.type)},
@@ -28,6 +29,15 @@ nlohmann::json groundTruthJson(const SceneFrame& f) {
                   {"theta_deg", g.line.theta_deg},
                   {"visible_fraction", g.visible_fraction},
                   {"bounds_ego", g.bounds_ego}});
+  for (const auto& g : f.lanes_full) {
+    double top = g.full_polyline.front().y;
+    for (const auto& q : g.full_polyline) top = std::min(top, q.y);
+    fj.push_back({{"id", g.boundary_id},
+                  {"in_roi", g.in_roi},
+                  {"rows", g.full_rows},
+                  {"top_row", top},
+                  {"bounds_ego", g.bounds_ego}});
+  }
   for (const auto& g : f.signs) {
     const sim::SignClass* c = sim::findSignClass(g.class_id);
     sj.push_back({{"instance", g.instance_id},
@@ -41,7 +51,11 @@ nlohmann::json groundTruthJson(const SceneFrame& f) {
                   {"visible_fraction", g.visible_fraction},
                   {"counted", g.counted}});
   }
-  return {{"frame", f.index}, {"time_s", f.pose.time_s}, {"lanes", lj}, {"signs", sj}};
+  return {{"frame", f.index},
+          {"time_s", f.pose.time_s},
+          {"lanes", lj},
+          {"lanes_full", fj},
+          {"signs", sj}};
 }
 
 nlohmann::json detectionsJson(const std::vector<pipeline::SignDetection>& d,
@@ -73,13 +87,16 @@ long countOutcome(const ground_truth::SignFrameScore& s, bool tp) {
   return std::count(s.outcomes.begin(), s.outcomes.end(), want);
 }
 
+// The full-lane truth dark green, the ROI truth (the thesis') over it in green.
 void drawGroundTruth(cv::Mat& img, const SceneFrame& f, int roi_top) {
   cv::line(img, {0, roi_top}, {img.cols - 1, roi_top}, {128, 128, 128}, 1);
-  for (const auto& g : f.lanes) {
+  const auto draw = [&](const std::vector<cv::Point2d>& line, const cv::Scalar& colour) {
     std::vector<cv::Point> pts;
-    for (const auto& q : g.image_polyline) pts.emplace_back(cvRound(q.x), cvRound(q.y));
-    cv::polylines(img, pts, false, {0, 255, 0}, 1, cv::LINE_AA);
-  }
+    for (const auto& q : line) pts.emplace_back(cvRound(q.x), cvRound(q.y));
+    cv::polylines(img, pts, false, colour, 1, cv::LINE_AA);
+  };
+  for (const auto& g : f.lanes_full) draw(g.full_polyline, {0, 128, 0});
+  for (const auto& g : f.lanes) draw(g.image_polyline, {0, 255, 0});
   for (const auto& g : f.signs) {
     const cv::Scalar colour = g.counted ? cv::Scalar(0, 255, 255) : cv::Scalar(0, 140, 255);
     cv::rectangle(img, cv::Rect(g.bbox), colour, 1);
@@ -175,7 +192,7 @@ RunOutputs::RunOutputs(const sim::Scenario& sc, const RunOptions& opt,
                        const MethodSelection& methods, double time0_s)
     : sc_(sc),
       opt_(opt),
-      h_samples_(ground_truth::tusimpleHSamples(sc.camera.height)),
+      h_samples_(ground_truth::tusimpleFullHSamples(sc.camera.height)),
       roi_top_(sc.camera.height - pipeline::kLaneRoiRows),
       time0_s_(time0_s) {
   if (!opt.png_dir.empty()) fs::create_directories(opt.png_dir);
@@ -218,7 +235,8 @@ void RunOutputs::addVideoFrame(const SceneFrame& f, const std::vector<LaneMethod
   drawGroundTruth(vis, f, roi_top_);
   for (const SignRun& s : signs)
     if (s.entry->name == "ga") drawDetections(vis, s.result.signs, s.score);
-  std::string legend = "green/yellow: ground truth  magenta: GA signs (red: false positive)";
+  std::string legend =
+      "green/yellow: ground truth (dark green: full lanes)  magenta: GA signs (red: FP)";
   for (const LaneMethodOutput& m : lanes) {
     const cv::Scalar colour = laneColour(m.method->name);
     const int thickness = m.method->name == kShippedLaneMethod ? 2 : 1;

@@ -30,7 +30,7 @@ struct SignRun {
 /// One lane method's scores on the current frame (what frames.csv and the video show).
 struct LaneFrameScores {
   ground_truth::FrameLaneScore thesis;
-  std::vector<std::vector<int>> tusimple_x;  ///< the method's TuSimple xs (-2: absent)
+  std::vector<std::vector<int>> tusimple_x;  ///< the method's xs on TuSimple's rows (-2: absent)
 };
 
 class RunOutputs {
@@ -40,7 +40,8 @@ class RunOutputs {
   /// The output folder (empty when nothing but PNGs is written).
   const std::filesystem::path& dir() const { return dir_; }
 
-  /// One scored frame. `gt_x`: the ground truth's TuSimple xs; lane_scores in `lanes` order.
+  /// One scored frame. `gt_x`: the full-lane truth's xs on TuSimple's rows
+  /// (tusimpleFullHSamples()); lane_scores in `lanes` order.
   void addFrame(const SceneFrame& f, const std::vector<LaneMethodOutput>& lanes,
                 const std::vector<LaneFrameScores>& lane_scores,
                 const std::vector<std::vector<int>>& gt_x, const std::vector<SignRun>& signs);

@@ -82,6 +82,7 @@ nlohmann::json lanesJson(const RunResult& r) {
     const LaneMethodTotals& t = findOr(r.lane_methods, name);
     methods[name] = {{"thesis", laneJson(t.thesis)},
                      {"tusimple", tusimpleJson(t.tusimple)},
+                     {"tusimple_roi", tusimpleJson(t.tusimple_roi)},
                      {"culane", culaneJson(t.culane)},
                      {"lateral_error_m", lateralJson(t)}};
   }
@@ -94,6 +95,7 @@ nlohmann::json lanesJson(const RunResult& r) {
     lanes["tracked_method"] = kShippedLaneMethod;
     lanes["tracked"] = laneJson(t.thesis);
     lanes["tusimple"] = tusimpleJson(t.tusimple);
+    lanes["tusimple_roi"] = tusimpleJson(t.tusimple_roi);
     lanes["culane"] = culaneJson(t.culane);
     lanes["lateral_error_m"] = lateralJson(t);
   }
@@ -107,6 +109,7 @@ nlohmann::json lanesJson(const RunResult& r) {
   if (!jitter.empty()) lanes["jitter"] = jitter;
   lanes["methods"] = methods;
   lanes["gt_boundaries"] = r.gt_boundaries;
+  lanes["gt_boundaries_full"] = r.gt_boundaries_full;
   return lanes;
 }
 

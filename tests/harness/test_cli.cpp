@@ -101,14 +101,15 @@ TEST(Cli, ShortRunWritesCompleteOutputs) {
   EXPECT_EQ(gt_lines, 40);
   EXPECT_TRUE(saw_sign);
   // TuSimple label and submission lines: one per frame, the label with straight_day's three
-  // boundaries, every lane as long as h_samples (29 rows at 288 px).
+  // boundaries, every lane as long as h_samples (TuSimple's own 56 rows, scaled to 288 px).
   for (const char* key : {"gt", "mht", "mht_hmm", "mht_robust_hmm", "houghp", "udacity"}) {
     std::ifstream ts(out / (std::string("tusimple_") + key + ".jsonl"));
     int n = 0;
     while (std::getline(ts, line)) {
       const auto j = nlohmann::json::parse(line);
-      EXPECT_EQ(j["h_samples"].size(), 29u) << key;
-      for (const auto& lane : j["lanes"]) EXPECT_EQ(lane.size(), 29u) << key;
+      EXPECT_EQ(j["h_samples"].size(), 56u) << key;
+      EXPECT_EQ(j["h_samples"].front(), 64) << key;
+      for (const auto& lane : j["lanes"]) EXPECT_EQ(lane.size(), 56u) << key;
       if (std::string(key) == "gt") {
         EXPECT_EQ(j["lanes"].size(), 3u);
         EXPECT_FALSE(j.contains("run_time"));

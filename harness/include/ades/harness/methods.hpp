@@ -64,8 +64,8 @@ const LaneMethod* findLaneMethod(const std::string& name);
 const LaneDetectorEntry* findLaneDetector(const std::string& name);
 const SignDetectorEntry* findSignDetector(const std::string& name);
 
-/// The tracked lane output ADES ships: lanes.tracked, lanes.tusimple, lanes.culane and
-/// lanes.lateral_error_m report it.
+/// The tracked lane output ADES ships: lanes.tracked, lanes.tusimple, lanes.tusimple_roi,
+/// lanes.culane and lanes.lateral_error_m report it.
 constexpr const char* kShippedLaneMethod = "mht_robust_hmm";
 /// The thesis' own two detectors: lanes.mht and lanes.classical report them.
 constexpr const char* kThesisMht = "mht";

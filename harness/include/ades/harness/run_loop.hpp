@@ -43,11 +43,14 @@ struct RunOptions {
   bool render_ahead = true;
 };
 
-/// One lane method's scores over a run: the thesis' (r, θ) matching, TuSimple and CULane.
+/// One lane method's scores over a run: the thesis' (r, θ) matching against the ROI truth;
+/// TuSimple and CULane against the full-lane truth (TuSimple's rows up to the horizon), and
+/// TuSimple on the ROI's rows against the ROI truth.
 struct LaneMethodTotals {
   ground_truth::LaneScoreTotals thesis;
-  ground_truth::TusimpleTotals tusimple;
-  ground_truth::CulaneTotals culane;
+  ground_truth::TusimpleTotals tusimple;      ///< tusimpleFullHSamples() rows, full-lane truth
+  ground_truth::TusimpleTotals tusimple_roi;  ///< tusimpleHSamples() rows, ROI truth
+  ground_truth::CulaneTotals culane;          ///< masks over the full-lane truth
   /// m, signed lateral error of each CULane-matched ego-lane boundary at 10 m / 20 m ahead
   /// (NaN where the lane does not reach that far)
   std::vector<double> lateral_10m, lateral_20m;
@@ -77,7 +80,8 @@ struct RunResult {
   std::map<std::string, LaneMethodTotals> lane_methods;
   /// Per LaneMethod::jitter_key of the methods that ran ("none", "hmm", "hmm_adaptive").
   std::map<std::string, LaneJitterTotals> jitter;
-  long gt_boundaries = 0;       ///< ground-truth boundaries over all frames
+  long gt_boundaries = 0;       ///< ROI ground-truth boundaries over all frames
+  long gt_boundaries_full = 0;  ///< full-lane ground-truth boundaries over all frames
   long signs_placed = 0;        ///< signs in the world
   long sign_views = 0;          ///< (sign, frame) pairs in view
   long sign_views_counted = 0;  ///< of those, counted (large and visible enough)
