@@ -51,6 +51,7 @@ expect:
   lanes.mht.recall: {min: 0.54}
   lanes.mht.precision: {min: 0.89}
   lanes.tracked.recall: {min: 0.65}
-  lanes.tusimple.accuracy: {min: 0.86}
+  # Tracked lanes on the full lanes: TuSimple measured 0.973 (the ROI's rows, tusimple_roi: 0.950).
+  lanes.tusimple.accuracy: {min: 0.88}
   signs_gt.views_counted: {min: 91}
   signs.circle.tpr: {min: 0.9}

@@ -34,6 +34,8 @@ expect:
   signs.circle.tpr: {min: 0.89}
   signs.triangle.tpr: {min: 0.89}
   signs.fp_per_frame: {max: 0.05}
-  lanes.tusimple.accuracy: {min: 0.87}
+  # Tracked lanes on the full lanes: TuSimple / CULane measured 0.983 / 0.936 (the ROI's rows,
+  # tusimple_roi: 0.968).
+  lanes.tusimple.accuracy: {min: 0.88}
   lanes.culane.f1: {min: 0.84}
   lanes.lateral_error_m.20m.median: {max: 0.05}

@@ -52,7 +52,8 @@ expect:
   classification.triangle.error_rate: {max: 0.05}
   classification.overall.error_rate: {max: 0.10}
   # Tracked lanes (lanes.tracked_method: the MHT with robustMhtParams(), then the HMM), by
-  # TuSimple and CULane rules: measured 0.993 / 0.980, lateral error at 20 m median 0.004 m.
+  # TuSimple and CULane rules on the full lanes: measured 0.996 / 0.979 (the ROI's rows,
+  # tusimple_roi: 0.993), lateral error at 20 m median 0.004 m.
   lanes.tusimple.accuracy: {min: 0.95}
   lanes.culane.f1: {min: 0.93}
   lanes.lateral_error_m.20m.median: {max: 0.05}

@@ -50,7 +50,8 @@ expect:
   # GA sign detector (ades run, signs.*): guard 10% under 0.970.
   signs.circle.tpr: {min: 0.87}
   # Tracked lanes (lanes.tracked_method: the MHT with robustMhtParams(), then the HMM), by
-  # TuSimple and CULane rules: measured 0.846 / 0.871, lateral error at 20 m median 0.023 m.
-  lanes.tusimple.accuracy: {min: 0.80}
+  # TuSimple and CULane rules on the full lanes: measured 0.954 / 0.872 (the ROI's rows,
+  # tusimple_roi: 0.846), lateral error at 20 m median 0.023 m.
+  lanes.tusimple.accuracy: {min: 0.86}
   lanes.culane.f1: {min: 0.82}
   lanes.lateral_error_m.20m.median: {max: 0.05}
