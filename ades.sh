@@ -20,6 +20,7 @@ packages=(
   sumo sumo-tools libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  gnuplot-nox
 )
 
 install_missing() {

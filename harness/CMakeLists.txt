@@ -22,6 +22,9 @@ add_library(ades_harness
   src/clopper_pearson.cpp
   src/methods.cpp
   src/progress.cpp
+  src/plot.cpp
+  src/sign_colours.cpp
+  src/sign_colours_report.cpp
 )
 add_library(ades::harness ALIAS ades_harness)
 target_include_directories(ades_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -47,6 +50,7 @@ add_executable(ades
   src/cli/bench_chapter5_command.cpp
   src/cli/bench_lanes_command.cpp
   src/cli/bench_lighting_command.cpp
+  src/cli/bench_sign_colours_command.cpp
   src/cli/bench_signs_command.cpp
   src/cli/bench_classify_command.cpp
   src/cli/split_bench_cli.cpp

@@ -29,3 +29,11 @@ ades_add_test(test_clopper_pearson SOURCES test_clopper_pearson.cpp LIBS ades::h
 ades_add_test(test_split_bench SOURCES test_split_bench.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_split_bench PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
 add_dependencies(test_split_bench ades)
+
+# gnuplot charts and the sign rim colours (private headers of harness/src).
+ades_add_test(test_plot SOURCES test_plot.cpp LIBS ades::harness opencv_imgcodecs)
+target_include_directories(test_plot PRIVATE ${PROJECT_SOURCE_DIR}/harness/src)
+ades_add_test(test_sign_colours SOURCES test_sign_colours.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+target_include_directories(test_sign_colours PRIVATE ${PROJECT_SOURCE_DIR}/harness/src)
+target_compile_definitions(test_sign_colours PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
+add_dependencies(test_sign_colours ades)

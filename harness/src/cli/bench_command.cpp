@@ -13,6 +13,7 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   addBenchChapter5Command(*bench, exit_code);
   addBenchLanesCommand(*bench, exit_code);
   addBenchLightingCommand(*bench, exit_code);
+  addBenchSignColoursCommand(*bench, exit_code);
   addBenchSignsCommand(*bench, exit_code);
   addBenchClassifyCommand(*bench, exit_code);
 }

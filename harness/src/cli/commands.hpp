@@ -29,6 +29,7 @@ void addBenchChapter4Command(CLI::App& bench, int& exit_code);
 void addBenchChapter5Command(CLI::App& bench, int& exit_code);
 void addBenchLanesCommand(CLI::App& bench, int& exit_code);
 void addBenchLightingCommand(CLI::App& bench, int& exit_code);
+void addBenchSignColoursCommand(CLI::App& bench, int& exit_code);
 void addBenchSignsCommand(CLI::App& bench, int& exit_code);
 void addBenchClassifyCommand(CLI::App& bench, int& exit_code);
 
