@@ -68,6 +68,12 @@ Eigen::Vector2d PinholeCamera::undistort(const Eigen::Vector2d& uv) const {
 std::optional<Eigen::Vector2d> PinholeCamera::projectCamera(const Eigen::Vector3d& cam,
                                                             double near_m) const {
   if (cam.z() <= near_m) return std::nullopt;
+  if (hasDistortion()) {
+    // Past the radius where r (1 + k1 r^2 + k2 r^4) stops growing the polynomial folds back,
+    // and points far outside the view would land inside the frame: no lens images them there.
+    const double x = cam.x() / cam.z(), y = cam.y() / cam.z(), r2 = x * x + y * y;
+    if (1.0 + 3.0 * params_.k1 * r2 + 5.0 * params_.k2 * r2 * r2 <= 0.0) return std::nullopt;
+  }
   return distort(Eigen::Vector2d(fx_ * cam.x() / cam.z() + cx_, fy_ * cam.y() / cam.z() + cy_));
 }
 

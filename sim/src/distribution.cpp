@@ -586,7 +586,8 @@ SampleText drawSample(const Reporter& rep, const Distribution& d, std::uint32_t 
   const YAML::Node sc = r.resolve(data.scenario, "");
   YAML::Node doc(YAML::NodeType::Map);
   doc["name"] = out.name;
-  doc["seed"] = std::to_string(std::uint32_t(sampleBase(d.name, seed) >> 32));
+  // 31 bits: SUMO and netconvert take a signed int seed.
+  doc["seed"] = std::to_string(std::uint32_t(sampleBase(d.name, seed) >> 33));
   std::optional<GeneratedRoad> road;
   if (data.has_road) {
     const double duration = numberOr(sc, "duration_s", 30);

@@ -7,6 +7,9 @@ ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABEL
 # The lane-change identity test: lane_change.yaml through the MHT + HMM, frame by frame.
 ades_add_test(test_lane_change SOURCES test_lane_change.cpp LIBS ades::harness LABELS scenario)
 
+# Ten dev seeds of each shipped distribution, sampled and driven for 30 frames.
+ades_add_test(test_sampled_scenarios SOURCES test_sampled_scenarios.cpp LIBS ades::harness nlohmann_json::nlohmann_json LABELS scenario)
+
 ades_add_test(test_world SOURCES test_world.cpp LIBS ades::harness opencv_imgproc)
 
 ades_add_test(test_detect SOURCES test_detect.cpp LIBS ades::harness nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)

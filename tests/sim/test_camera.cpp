@@ -139,5 +139,23 @@ TEST(Camera, DistortionRoundTripAndRadialDirection) {
   EXPECT_NEAR(back->y(), 250.0, 1e-6);
 }
 
+// Barrel distortion folds back past 1 + 3 k1 r^2 = 0: a point 72 deg off the axis (x = 3) would
+// land inside the frame, at x (1 + k1 x^2) = 0.3, so it is not projected; points in view are.
+TEST(Camera, PointsPastTheDistortionFoldAreNotProjected) {
+  CameraParams p;
+  p.k1 = -0.1;  // fold at r^2 = 1 / 0.3, r = 1.83 (61 deg)
+  const PinholeCamera cam(p);
+  EXPECT_FALSE(cam.projectCamera(Eigen::Vector3d(3.0, 0, 1)).has_value());
+  const auto in_view = cam.projectCamera(Eigen::Vector3d(std::tan(25 * M_PI / 180), 0, 1));
+  ASSERT_TRUE(in_view.has_value());
+  EXPECT_GT(in_view->x(), cam.width() / 2.0);
+  EXPECT_LT(in_view->x(), cam.width());
+  // What the bare polynomial would make of the far point: inside the frame, hence the check.
+  const double x = 3.0;
+  const Eigen::Vector2d folded = cam.distort({cam.fx() * x + cam.cx(), cam.cy()});
+  EXPECT_GT(folded.x(), 0.0);
+  EXPECT_LT(folded.x(), cam.width());
+}
+
 }  // namespace
 }  // namespace ades::sim

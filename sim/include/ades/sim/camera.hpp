@@ -55,7 +55,8 @@ class PinholeCamera {
   /// Inverse of distort() (fixed-point iteration).
   Eigen::Vector2d undistort(const Eigen::Vector2d& distorted_uv) const;
 
-  /// Camera coordinates to pixel, lens distortion included; nullopt when z <= near_m.
+  /// Camera coordinates to pixel, lens distortion included; nullopt when z <= near_m or the
+  /// point lies past the radius where the distortion polynomial folds back.
   std::optional<Eigen::Vector2d> projectCamera(const Eigen::Vector3d& cam,
                                                double near_m = 0.05) const;
   /// World point to pixel; nullopt when behind the camera (z <= near_m).
