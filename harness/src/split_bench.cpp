@@ -288,7 +288,16 @@ struct LoadedScenario {
 // Split form: validates the distribution and the split, then samples into OUT/scenarios/.
 std::vector<std::string> sampledFiles(const SplitBenchOptions& opt) {
   const sim::Distribution d = sim::loadDistribution(opt.distribution);
-  sim::findSplit(d, opt.split);  // throws at the `splits` key, naming the splits there are
+  const auto has = [&](const sim::SplitSpec& sp) { return sp.name == opt.split; };
+  if (!d.splits.empty() && std::none_of(d.splits.begin(), d.splits.end(), has)) {
+    std::string names;
+    for (const sim::SplitSpec& sp : d.splits) names += (names.empty() ? "" : ", ") + sp.name;
+    // At the first split's line, so that the message points into the `splits` block.
+    throw sim::ScenarioError(d.source_file, d.splits.front().line, d.splits.front().column,
+                             "splits",
+                             "no split '" + opt.split + "'; this distribution has: " + names);
+  }
+  sim::findSplit(d, opt.split);  // the sampler's own check (a distribution without splits)
   const fs::path out(opt.out_dir), dir = out / "scenarios";
   const bool created = !fs::exists(out);
   fs::create_directories(out);

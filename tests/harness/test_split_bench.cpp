@@ -182,8 +182,9 @@ TEST(SplitBench, BadDistributionOrSplitExits2) {
   const std::string dist = std::string(ADES_TEST_DATA_DIR) + "/split_bench_tiny.yaml";
   Result r = runCli("bench signs -q --split nosuch " + dist + " --out " + out.string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find(dist + ":"), std::string::npos) << r.output;  // file:line:column
-  EXPECT_NE(r.output.find("tiny"), std::string::npos) << r.output;      // the splits there are
+  // file:line:column of the first split, in the `splits` block
+  EXPECT_NE(r.output.find(dist + ":6:3: splits: no split 'nosuch'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tiny"), std::string::npos) << r.output;  // the splits there are
   const std::string broken = std::string(ADES_TEST_DATA_DIR) + "/bad_distribution.yaml";
   r = runCli("bench lanes -q --split dev " + broken + " --out " + out.string());
   EXPECT_EQ(r.code, 2) << r.output;
