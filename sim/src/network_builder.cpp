@@ -161,7 +161,7 @@ std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, s
       // Node coordinates stay as written (no shift of the bounding box to the origin), so
       // scenario positions and test expectations use the plain XML's coordinates.
       runTool({"netconvert", "--node-files", spec.node_file, "--edge-files", spec.edge_file, "-o",
-               out, "--seed", std::to_string(seed), "--no-turnarounds", "true",
+               out, "--seed", std::to_string(toolSeed(seed)), "--no-turnarounds", "true",
                "--offset.disable-normalization", "true"},
               work_dir + "/netconvert.log", out);
       return out;
@@ -178,7 +178,7 @@ std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, s
         args.push_back(key.rfind("--", 0) == 0 ? key : "--" + key);
         args.push_back(value);
       }
-      args.insert(args.end(), {"-o", out, "--seed", std::to_string(seed)});
+      args.insert(args.end(), {"-o", out, "--seed", std::to_string(toolSeed(seed))});
       runTool(args, work_dir + "/netgenerate.log", out);
       return out;
     }
@@ -189,9 +189,9 @@ std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, s
       // The typemap-free defaults import highway ways; joined junctions and guessed signals
       // give an urban layout. netconvert needs SUMO_HOME for its data (runTool sets it).
       runTool(
-          {"netconvert", "--osm-files", spec.osm_file, "-o", out, "--seed", std::to_string(seed),
-           "--geometry.remove", "true", "--ramps.guess", "true", "--junctions.join", "true",
-           "--tls.guess-signals", "true", "--no-turnarounds", "true"},
+          {"netconvert", "--osm-files", spec.osm_file, "-o", out, "--seed",
+           std::to_string(toolSeed(seed)), "--geometry.remove", "true", "--ramps.guess", "true",
+           "--junctions.join", "true", "--tls.guess-signals", "true", "--no-turnarounds", "true"},
           work_dir + "/netconvert.log", out);
       return out;
     }
@@ -203,8 +203,8 @@ std::string buildNetwork(const NetworkSpec& spec, const std::string& work_dir, s
       // ids become edge ids (lanes right of the reference line drive along it, "-ID" the
       // others). Coordinates stay as written, like the plain XML form's.
       runTool({"netconvert", "--opendrive-files", spec.opendrive_file, "-o", out, "--seed",
-               std::to_string(seed), "--no-turnarounds", "true", "--offset.disable-normalization",
-               "true"},
+               std::to_string(toolSeed(seed)), "--no-turnarounds", "true",
+               "--offset.disable-normalization", "true"},
               work_dir + "/netconvert.log", out);
       return out;
     }

@@ -1,5 +1,7 @@
 #include "ades/sim/sumo_session.hpp"
 
+#include "ades/sim/network_builder.hpp"
+
 #include <libsumo/libsumo.h>
 #include <unistd.h>
 
@@ -756,7 +758,7 @@ SumoSession::SumoSession(const SumoOptions& options) {
                                      "--step-length",
                                      number(options.step_length_s),
                                      "--seed",
-                                     std::to_string(options.seed),
+                                     std::to_string(toolSeed(options.seed)),
                                      "--begin",
                                      "0",
                                      "--no-step-log",

@@ -87,6 +87,14 @@ TEST(BuildNetwork, PlainXmlThroughNetconvertKeepsTheNodeCoordinates) {
   expectContains(xml, "<edge id=\"AB\" from=\"A\" to=\"B\"");
 }
 
+// netconvert takes a signed int seed: a scenario seed above 2^31 - 1 is passed modulo 2^31.
+TEST(BuildNetwork, SeedsAboveTheSignedRangeAreFolded) {
+  TempDir dir;
+  const std::string out = buildNetwork(plain("lshape", "lshape"), dir.path(), 4294967295u);
+  expectContains(readFile(out), "<seed value=\"2147483647\"/>");
+  EXPECT_EQ(toolSeed(2147483648u + 7u), 7u);
+}
+
 TEST(BuildNetwork, BrokenEdgeFileGivesNetconvertsMessage) {
   TempDir dir;
   const std::string msg = buildError(plain("straight", "broken"), dir.path());
