@@ -105,6 +105,8 @@ std::vector<BenchRow> rowsOf(const RunResult& r, const SplitBenchOptions& opt) {
       signRows(r, opt.methods, out);
       break;
     case BenchKind::kClassify:
+      // The detection rates of the signs being classified come along: the same run has them.
+      signRows(r, opt.methods, out);
       classifyRows(r, modelName(opt), out);
       break;
   }
@@ -234,7 +236,7 @@ std::vector<std::string> headline(BenchKind kind) {
     case BenchKind::kSigns:
       return {"overall.tpr", "overall.fp_per_frame"};
     case BenchKind::kClassify:
-      return {"overall.error", "overall.system_error"};
+      return {"overall.tpr", "overall.error", "overall.system_error"};
   }
   return {};
 }

@@ -63,9 +63,11 @@ scenario:
     mount_height_m: [1.8, 2.8]
     yaw_deg: [-10, 10]
     tilt_deg: [-4, 4]
-    fade: [0, 0.6]
-    hue_shift_deg: [-20, 25]
-    rim_dark: [0, 0.8]
+    fade: [0, 0.35]
+    hue_shift_deg: {choice: [[-15, 30], [-40, 30]], weights: [0.8, 0.2]}
+    # Wear ranges set so that rendered rims cover the hue, saturation, value and Eq. 4.1
+    # spread measured on real GTSDB and GTSRB signs (docs/results.md, sign colours).
+    rim_dark: [0, 1]
     grime: [0, 0.7]
     bend_deg: [0, 8]
     retro: [0.3, 1.5]
@@ -83,6 +85,8 @@ scenario:
     exposure_time_s: {uniform: [0, 0.02]}
     vignetting: {uniform: [0, 0.4]}
     jpeg_quality: {int_uniform: [45, 90]}
-    colour_cast: [{uniform: [0.85, 1.15]}, 1, {uniform: [0.85, 1.15]}]
-    gamma: {uniform: [0.85, 1.25]}
-    black_level: {uniform: [0, 15]}
+    colour_cast: [{uniform: [0.9, 1.1]}, 1, {uniform: [0.9, 1.1]}]
+    gamma: {choice: [{uniform: [0.6, 1]}, {uniform: [1, 1.8]}]}
+    black_level: {uniform: [0, 8]}
+
+    saturation: {uniform: [0.85, 1.15]}

@@ -56,10 +56,12 @@ scenario:
     lateral_offset_m: [0.5, 2.5]
     mount_height_m: [2.0, 3.0]
     yaw_deg: [-6, 6]
-    fade: [0, 0.4]
-    hue_shift_deg: [-15, 20]
-    rim_dark: [0, 0.5]
-    grime: [0, 0.4]
+    fade: [0, 0.25]
+    hue_shift_deg: {choice: [[-15, 30], [-40, 30]], weights: [0.8, 0.2]}
+    # Wear ranges set so that rendered rims cover the hue, saturation, value and Eq. 4.1
+    # spread measured on real GTSDB and GTSRB signs (docs/results.md, sign colours).
+    rim_dark: [0, 1]
+    grime: [0, 0.5]
     bend_deg: [0, 4]
   traffic:
     vehicles_per_km: {uniform: [2, 12]}
@@ -75,4 +77,7 @@ scenario:
     vignetting: {uniform: [0, 0.3]}
     jpeg_quality: {int_uniform: [55, 95]}
     colour_cast: [{uniform: [0.9, 1.1]}, 1, {uniform: [0.9, 1.1]}]
-    gamma: {uniform: [0.85, 1.2]}
+    gamma: {choice: [{uniform: [0.6, 1]}, {uniform: [1, 1.8]}]}
+
+    black_level: {uniform: [0, 8]}
+    saturation: {uniform: [0.85, 1.15]}

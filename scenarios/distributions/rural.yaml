@@ -44,6 +44,12 @@ scenario:
     left_fraction: {uniform: [0, 0.3]}
     mix: {warning: 3, prohibition: 3, regulatory: 1, informational: 1}
     face_size_m: {choice: [0.6, 0.7, 0.9]}
+    # Wear ranges set so that rendered rims cover the hue, saturation, value and Eq. 4.1
+    # spread measured on real GTSDB and GTSRB signs (docs/results.md, sign colours).
+    rim_dark: [0, 1]
+    grime: [0, 0.5]
+    fade: [0, 0.25]
+    hue_shift_deg: {choice: [[-15, 30], [-40, 30]], weights: [0.8, 0.2]}
   traffic:
     vehicles_per_km: {uniform: [0, 6]}
   scenery:
@@ -54,3 +60,7 @@ scenario:
     noise_sigma: {uniform: [0, 3]}
     jpeg_quality: {int_uniform: [60, 95]}
     vignetting: {uniform: [0, 0.3]}
+    gamma: {choice: [{uniform: [0.6, 1]}, {uniform: [1, 1.8]}]}
+    black_level: {uniform: [0, 8]}
+    saturation: {uniform: [0.85, 1.15]}
+    colour_cast: [{uniform: [0.9, 1.1]}, 1, {uniform: [0.9, 1.1]}]

@@ -62,10 +62,12 @@ scenario:
     mount_height_m: [1.8, 2.8]
     yaw_deg: [-12, 12]
     tilt_deg: [-4, 4]
-    fade: [0, 0.5]
-    hue_shift_deg: [-20, 25]
-    rim_dark: [0, 0.7]
-    grime: [0, 0.6]
+    fade: [0, 0.25]
+    hue_shift_deg: {choice: [[-15, 30], [-40, 30]], weights: [0.8, 0.2]}
+    # Wear ranges set so that rendered rims cover the hue, saturation, value and Eq. 4.1
+    # spread measured on real GTSDB and GTSRB signs (docs/results.md, sign colours).
+    rim_dark: [0, 1]
+    grime: [0, 0.5]
     bend_deg: [0, 8]
     stickers: [0, 2]
   traffic:
@@ -81,7 +83,7 @@ scenario:
     exposure_time_s: {uniform: [0, 0.012]}
     vignetting: {uniform: [0, 0.35]}
     jpeg_quality: {int_uniform: [50, 95]}
-    colour_cast: [{uniform: [0.88, 1.12]}, 1, {uniform: [0.88, 1.12]}]
-    saturation: {uniform: [0.75, 1.15]}
-    gamma: {uniform: [0.85, 1.2]}
-    black_level: {uniform: [0, 12]}
+    colour_cast: [{uniform: [0.9, 1.1]}, 1, {uniform: [0.9, 1.1]}]
+    saturation: {uniform: [0.85, 1.15]}
+    gamma: {choice: [{uniform: [0.6, 1]}, {uniform: [1, 1.8]}]}
+    black_level: {uniform: [0, 8]}

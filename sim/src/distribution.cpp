@@ -872,6 +872,9 @@ Distribution readDistribution(const Reporter& rep, const YAML::Node& root, const
       }))
     rep.failAt(name, "name", "expected a name of [A-Za-z0-9_-]+");
   d.splits = readSplits(rep, root);
+  for (const auto& kv : root)
+    if (kv.first.Scalar() == "splits")
+      d.splits_line = kv.first.Mark().line + 1, d.splits_column = kv.first.Mark().column + 1;
   auto data = std::make_shared<DistributionData>();
   data->scenario = root["scenario"];
   if (!data->scenario) rep.failAt(root, "scenario", "missing required key 'scenario'");
@@ -926,7 +929,7 @@ const SplitSpec& findSplit(const Distribution& d, const std::string& split) {
     if (s.name == split) return s;
   std::vector<std::string> names;
   for (const SplitSpec& s : d.splits) names.push_back(s.name);
-  throw ScenarioError(d.source_file, 0, 0, "splits",
+  throw ScenarioError(d.source_file, d.splits_line, d.splits_column, "splits",
                       "no split '" + split + "'; this distribution has: " + join(names));
 }
 

@@ -7,6 +7,11 @@ ades_add_test(test_scenarios SOURCES test_scenarios.cpp LIBS ades::harness LABEL
 # The lane-change identity test: lane_change.yaml through the MHT + HMM, frame by frame.
 ades_add_test(test_lane_change SOURCES test_lane_change.cpp LIBS ades::harness LABELS scenario)
 
+# `ades sample` through the command line.
+ades_add_test(test_sample_cli SOURCES test_sample_cli.cpp)
+target_compile_definitions(test_sample_cli PRIVATE ADES_CLI="$<TARGET_FILE:ades>")
+add_dependencies(test_sample_cli ades)
+
 # Ten dev seeds of each shipped distribution, sampled and driven for 30 frames.
 ades_add_test(test_sampled_scenarios SOURCES test_sampled_scenarios.cpp LIBS ades::harness nlohmann_json::nlohmann_json LABELS scenario)
 

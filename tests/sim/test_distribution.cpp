@@ -159,6 +159,8 @@ TEST(Distribution, SplitsAreNamedSeedSets) {
     FAIL();
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("this distribution has: dev, test"), std::string::npos);
+    EXPECT_EQ(e.line(), 2);  // the `splits` key
+    EXPECT_EQ(e.column(), 1);
   }
 }
 

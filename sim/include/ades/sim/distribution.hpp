@@ -28,6 +28,8 @@ struct Distribution {
   std::string name;         ///< [A-Za-z0-9_-]+, prefix of the sampled scenarios' names
   std::string source_file;  ///< absolute path of the YAML file
   std::vector<SplitSpec> splits;
+  int splits_line = 0;  ///< position of the `splits` key, for errors about a split's name
+  int splits_column = 0;
   std::shared_ptr<const DistributionData> data;
 };
 
