@@ -152,7 +152,12 @@ std::vector<cv::Point2d> projectUntilHidden(const std::vector<Eigen::Vector3d>& 
     if (v_pinhole > v_top + p.crest_tolerance_px) break;
     v_top = std::min(v_top, v_pinhole);
     const auto uv = camera.projectCamera(c, 0.0);
-    if (!uv) break;
+    // Near points beside the camera can lie past the lens model's fold (no pixel images
+    // them): skip those at the start; a gap later ends the run.
+    if (!uv) {
+      if (out.empty()) continue;
+      break;
+    }
     out.emplace_back(uv->x(), uv->y());
   }
   return out;
@@ -230,6 +235,17 @@ std::vector<cv::Point2d> fullPolyline(const std::vector<Eigen::Vector3d>& pts,
     if (img.size() >= 2 && rowSpan(img) > rowSpan(best)) best = std::move(img);
   }
   return best;
+}
+
+// Camera x of the boundary's nearest point in front of the near plane, m; NaN when none is.
+double nearestLateral(const std::vector<Eigen::Vector3d>& pts, const sim::PinholeCamera& camera,
+                      double near_m) {
+  double best_z = std::numeric_limits<double>::infinity(), x = NAN;
+  for (const Eigen::Vector3d& q : pts) {
+    const Eigen::Vector3d c = camera.toCamera(q);
+    if (c.z() > near_m && c.z() < best_z) best_z = c.z(), x = c.x();
+  }
+  return x;
 }
 
 // Colour and the ego roles, shared by both truths.
@@ -312,6 +328,7 @@ LaneGroundTruth computeLaneGroundTruthViews(const sim::RoadNetwork& net,
     LaneBoundaryGt g;
     addRoiTruth(g, roiPolyline(pts, camera, roi, p), ids, frame, p);
     g.full_polyline = fullPolyline(pts, camera, ids, full, p);
+    g.lateral_m = nearestLateral(pts, camera, p.near_m);
     g.full_rows = rowSpan(g.full_polyline);
     g.in_full = g.full_polyline.size() >= 2 && g.full_rows >= p.min_full_rows;
     if (!g.in_roi && !g.in_full) continue;
@@ -320,6 +337,20 @@ LaneGroundTruth computeLaneGroundTruthViews(const sim::RoadNetwork& net,
     if (g.in_full) out.full.push_back(std::move(g));
   }
   return out;
+}
+
+std::vector<bool> tusimpleSelection(const std::vector<LaneBoundaryGt>& gt, size_t max_lanes) {
+  std::vector<bool> keep(gt.size(), gt.size() <= max_lanes);
+  if (gt.size() <= max_lanes) return keep;
+  std::vector<size_t> order(gt.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto dist = [&](size_t i) {
+    return std::isnan(gt[i].lateral_m) ? HUGE_VAL : std::abs(gt[i].lateral_m);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return dist(a) < dist(b); });
+  for (size_t k = 0; k < max_lanes; ++k) keep[order[k]] = true;
+  return keep;
 }
 
 }  // namespace ades::ground_truth

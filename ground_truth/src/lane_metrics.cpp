@@ -510,8 +510,15 @@ LaneFrameScorer::LaneFrameScorer(cv::Size frame, std::vector<int> h_samples, con
   cand_hi_.assign(size_t(frame.height), std::numeric_limits<int>::min());
 }
 
-void LaneFrameScorer::setGroundTruth(const std::vector<LanePolyline>& gt) {
-  gt_x_ = tusimpleLanes(gt, h_samples_, frame_.width);
+void LaneFrameScorer::setGroundTruth(const std::vector<LanePolyline>& gt,
+                                     const std::vector<bool>* tusimple) {
+  CV_Assert(!tusimple || tusimple->size() == gt.size());
+  if (tusimple) {
+    tusimple_gt_.clear();
+    for (size_t g = 0; g < gt.size(); ++g)
+      if ((*tusimple)[g]) tusimple_gt_.push_back(gt[g]);
+  }
+  gt_x_ = tusimpleLanes(tusimple ? tusimple_gt_ : gt, h_samples_, frame_.width);
   gt_cos_.clear();
   for (const auto& g : gt_x_) gt_cos_.push_back(std::cos(tusimpleLaneAngle(g, h_samples_)));
   // Grown, never shrunk: the masks' buffers serve the next frames.

@@ -79,7 +79,7 @@ DetectRun prepare(const DetectOptions& opt) {
         "--gt needs an image or a folder of images: GTSDB ground truth lists "
         "images by file name");
   std::optional<GtsdbScore> gtsdb;
-  if (!opt.gt_file.empty()) gtsdb.emplace(loadGtsdb(opt.gt_file), opt.min_iou);
+  if (!opt.gt_file.empty()) gtsdb.emplace(loadGtsdb(opt.gt_file), opt.min_iou, opt.min_width_px);
   std::optional<LaneLabels> labels;
   if (!opt.lane_gt_file.empty()) labels = loadLaneLabels(opt.lane_gt_file);
   if (input.isVideo()) openVideo(input);

@@ -78,12 +78,13 @@ std::pair<std::string, GtBox> parseGtLine(const std::string& t, const std::strin
 // unmatched detection on any other sign (other class or the other shape's target) is
 // don't-care, as in ground_truth::scoreSigns.
 void evaluateShape(SignShape s, const std::vector<GtBox>& gt, const std::vector<SignDetection>& det,
-                   double min_iou, ImageEval& e) {
+                   double min_iou, double min_width, ImageEval& e) {
   std::vector<size_t> ti, oi, di;
   std::vector<cv::Rect2d> tb, db;
   for (size_t i = 0; i < gt.size(); ++i) {
     const auto t = gtsdbTarget(gt[i].class_id);
-    if (t && *t == s) {
+    // A target narrower than min_width joins the other signs: don't-care either way.
+    if (t && *t == s && gt[i].box.width >= min_width) {
       ti.push_back(i);
       tb.push_back(gt[i].box);
     } else {
@@ -139,12 +140,12 @@ std::string pct(double v) {
 }
 
 ImageEval evaluateImage(const std::vector<GtBox>& gt, const std::vector<SignDetection>& det,
-                        double min_iou) {
+                        double min_iou, double min_width) {
   ImageEval e;
   e.outcomes.assign(det.size(), Outcome::kFp);
   e.gt_found.assign(gt.size(), false);
   e.matched_gt.assign(det.size(), -1);
-  for (const SignShape s : kShapes) evaluateShape(s, gt, det, min_iou, e);
+  for (const SignShape s : kShapes) evaluateShape(s, gt, det, min_iou, min_width, e);
   return e;
 }
 
@@ -195,7 +196,8 @@ Json ShapeEval::json() const {
           {"precision", num(ratio(tp, tp + fp))}};
 }
 
-GtsdbScore::GtsdbScore(GtsdbTruth gt, double min_iou) : gt_(std::move(gt)), min_iou_(min_iou) {
+GtsdbScore::GtsdbScore(GtsdbTruth gt, double min_iou, double min_width_px)
+    : gt_(std::move(gt)), min_iou_(min_iou), min_width_(min_width_px) {
   // A stem stands for its file only when no other listed file shares it.
   std::map<std::string, int> stems;
   for (const auto& [name, boxes] : gt_) ++stems[fs::path(name).stem().string()];
@@ -218,7 +220,7 @@ GtsdbScore::Image GtsdbScore::add(const std::string& name, const std::vector<Sig
     used_.insert(key);
     ++images_with_gt_;
   }
-  img.eval = evaluateImage(*img.boxes, signs, min_iou_);
+  img.eval = evaluateImage(*img.boxes, signs, min_iou_, min_width_);
   for (const SignShape s : kShapes) totals_[s].add(img.eval.by_shape[s]);
   for (const auto& b : *img.boxes) other_signs_ += gtsdbTarget(b.class_id) ? 0 : 1;
   if (!classified) return img;
@@ -257,6 +259,7 @@ Json GtsdbScore::json(const DetectOptions& opt, long read, const std::vector<std
   Json ev;
   ev["gt_file"] = opt.gt_file;
   ev["min_iou"] = opt.min_iou;
+  ev["min_width_px"] = opt.min_width_px;
   ev["images"] = read;
   ev["images_with_gt"] = images_with_gt_;
   ev["circle"] = totals_.at(SignShape::kCircle).json();

@@ -123,7 +123,7 @@ struct ImageEval {
 /// --gt: the ground truth and the totals over the images read.
 class GtsdbScore {
  public:
-  GtsdbScore(GtsdbTruth gt, double min_iou);
+  GtsdbScore(GtsdbTruth gt, double min_iou, double min_width_px = 0.0);
 
   /// One image's boxes (none when gt.txt does not list it) and its evaluation.
   struct Image {
@@ -152,6 +152,7 @@ class GtsdbScore {
   GtsdbTruth gt_;
   std::map<std::string, std::string> by_stem_;  ///< so that gt.txt's 00001.ppm finds 00001.jpg
   double min_iou_;
+  double min_width_;  ///< px, narrower targets are don't-care
   std::set<std::string> used_;
   std::map<SignShape, ShapeEval> totals_ = {{SignShape::kCircle, {}}, {SignShape::kTriangle, {}}};
   long other_signs_ = 0, images_with_gt_ = 0;

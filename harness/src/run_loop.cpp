@@ -130,10 +130,15 @@ class RunLoop {
     const std::vector<ground_truth::LanePolyline> gt_lanes =
         ground_truth::fullLanesFromGroundTruth(f.lanes_full);
     const double ground_z = f.camera.position().z() - f.camera.params().mount_height_m;
-    lane_scorer_.setGroundTruth(gt_lanes);  // its TuSimple xs and CULane masks, once a frame
+    // Its TuSimple xs (of the lanes TuSimple would label) and CULane masks, once a frame.
+    const std::vector<bool> labelled = ground_truth::tusimpleSelection(f.lanes_full);
+    lane_scorer_.setGroundTruth(gt_lanes, &labelled);
     gt_x_ = lane_scorer_.gtTusimple();
-    gt_x_roi_ = ground_truth::tusimpleLanes(ground_truth::lanesFromGroundTruth(f.lanes),
-                                            h_samples_roi_, frame_size_.width);
+    std::vector<ground_truth::LanePolyline> roi_lanes;
+    const std::vector<bool> roi_labelled = ground_truth::tusimpleSelection(f.lanes);
+    for (size_t g = 0; g < f.lanes.size(); ++g)
+      if (roi_labelled[g]) roi_lanes.push_back(f.lanes[g].image_polyline);
+    gt_x_roi_ = ground_truth::tusimpleLanes(roi_lanes, h_samples_roi_, frame_size_.width);
     // The ego boundaries' points 10 m and 20 m ahead, back-projected once for every method.
     ahead_.assign(f.lanes_full.size(), {});
     for (size_t g = 0; g < f.lanes_full.size(); ++g)

@@ -272,5 +272,49 @@ TEST(FullLaneTruth, EveryBoundaryIsKept) {
   }
 }
 
+// Barrel distortion folds back far outside the view: the near ends of the lines beside the
+// camera are past the fold and have no pixel. They are skipped, not taken for the lane's end,
+// so both of the ego's boundaries are still full-lane truth, with the distorted rows.
+TEST(FullLaneTruth, LinesStartingPastTheLensFoldAreKept) {
+  const auto net = testing::straightTwoWayRoad();
+  sim::CameraParams p;
+  p.k1 = -0.1;
+  sim::PinholeCamera cam(p), pinhole;
+  const auto ego = poseAt(100, -1.75, "E0_0");
+  cam.setVehiclePose(ego);
+  pinhole.setVehiclePose(ego);
+  const auto bent = computeLaneGroundTruthViews(net, cam, ego, cv::Mat(), {});
+  const auto flat = computeLaneGroundTruthViews(net, pinhole, ego, cv::Mat(), {});
+  ASSERT_EQ(flat.full.size(), 3u);
+  ASSERT_EQ(bent.full.size(), 3u);
+  for (size_t i = 0; i < bent.full.size(); ++i) {
+    EXPECT_EQ(bent.full[i].boundary_id, flat.full[i].boundary_id);
+    EXPECT_GT(bent.full[i].full_rows, 0.8 * flat.full[i].full_rows) << bent.full[i].boundary_id;
+  }
+}
+
+// TuSimple labels the five lanes nearest the car; more would let LaneEval's accuracy pass 1.
+TEST(FullLaneTruth, TusimpleScoresTheFiveNearestBoundaries) {
+  std::vector<LaneBoundaryGt> gt(7);
+  const double lateral[7] = {-9, -5.5, -2, 1.5, 5, 8.5, NAN};
+  for (size_t i = 0; i < gt.size(); ++i) gt[i].lateral_m = lateral[i];
+  const std::vector<bool> keep = tusimpleSelection(gt);
+  EXPECT_EQ(keep, std::vector<bool>({false, true, true, true, true, true, false}));
+  gt.resize(5);
+  EXPECT_EQ(tusimpleSelection(gt), std::vector<bool>(5, true));
+  // The boundaries' own offsets: on a 2+2 road seen from the right lane the two far ones
+  // (the left edge line at 3 lanes and the right edge at 1 lane) are the farthest.
+  const auto net = testing::straightFourLaneRoad();
+  sim::PinholeCamera cam;
+  const auto ego = poseAt(100, -1.75 * 3, "E0_0");
+  cam.setVehiclePose(ego);
+  const auto views = computeLaneGroundTruthViews(net, cam, ego, cv::Mat(), {});
+  for (const auto& g : views.full) {
+    ASSERT_FALSE(std::isnan(g.lateral_m)) << g.boundary_id;
+    EXPECT_LT(std::abs(g.lateral_m), 4 * 3.5 + 0.1) << g.boundary_id;
+  }
+  EXPECT_EQ(tusimpleSelection(views.full, 2).size(), views.full.size());
+}
+
 }  // namespace
 }  // namespace ades::ground_truth

@@ -37,6 +37,9 @@ void addEvaluationOptions(CLI::App& cmd, harness::DetectOptions& o) {
       ->check(CLI::ExistingFile);
   cmd.add_option("--min-iou", o.min_iou, "Evaluation IoU threshold (default 0.5)")
       ->check(CLI::Range(0.01, 1.0));
+  cmd.add_option("--min-width-px", o.min_width_px,
+                 "Evaluation: signs narrower than this (input px) are don't-care (default 0: all)")
+      ->check(CLI::NonNegativeNumber);
   cmd.add_option("--model", o.model_path,
                  "Sign classification model (`ades train`): fills each sign's class; with --gt, "
                  "scores the GTSDB classes that exist in the Turkish catalog")

@@ -56,11 +56,23 @@ struct LaneBoundaryGt {
   double full_rows = 0.0;                  ///< px, row span of full_polyline
   bool in_roi = false;   ///< part of the ROI truth: min_visible_rows and min_visible_fraction met
   bool in_full = false;  ///< part of the full-lane truth: min_full_rows met
+  /// m, the boundary's sideways offset from the camera at its nearest point ahead (camera x,
+  /// right positive); NaN when no point is ahead. Picks the lanes TuSimple labels.
+  double lateral_m = NAN;
   std::string colour = "white";  ///< painted colour: "white" or "yellow"
   bool bounds_ego = false;       ///< borders the ego's lane
   bool ego_left = false;         ///< the ego lane's left boundary
   bool ego_right = false;        ///< the ego lane's right boundary
 };
+
+/// TuSimple's labels hold at most five lanes, those nearest the car; with more, LaneEval's
+/// rule (the lowest accuracy forgiven, the sum divided by 4) gives accuracies above 1.
+inline constexpr size_t kTusimpleMaxLanes = 5;
+
+/// Which boundaries TuSimple scores: all of them up to kTusimpleMaxLanes, else the
+/// kTusimpleMaxLanes with the smallest |lateral_m| (ties: the first in order).
+std::vector<bool> tusimpleSelection(const std::vector<LaneBoundaryGt>& gt,
+                                    size_t max_lanes = kTusimpleMaxLanes);
 
 /// Both truths of one view, each in network order. A boundary in both is in both vectors.
 struct LaneGroundTruth {

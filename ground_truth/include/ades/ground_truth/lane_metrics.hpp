@@ -246,7 +246,9 @@ class LaneFrameScorer {
   LaneFrameScorer(cv::Size frame, std::vector<int> h_samples, const CulaneParams& p = {});
 
   /// The frame's ground truth (image polylines, near to far), once per frame before scoring.
-  void setGroundTruth(const std::vector<LanePolyline>& gt);
+  /// tusimple: which lanes TuSimple scores (tusimpleSelection()); null: all. CULane scores all.
+  void setGroundTruth(const std::vector<LanePolyline>& gt,
+                      const std::vector<bool>* tusimple = nullptr);
 
   /// tusimpleLanes(gt, h_samples, frame width) of the current ground truth.
   const std::vector<TusimpleLane>& gtTusimple() const { return gt_x_; }
@@ -292,12 +294,13 @@ class LaneFrameScorer {
   cv::Size frame_;
   std::vector<int> h_samples_;
   CulaneParams culane_;
-  int width_px_ = 1;                ///< px
-  double reach_ = 0;                ///< px, no pixel of a drawn segment lies farther from it
-  std::vector<TusimpleLane> gt_x_;  ///< px
-  std::vector<double> gt_cos_;      ///< cos(tusimpleLaneAngle()) of each gt_x_ lane
-  std::vector<BitMask> gt_masks_;   ///< the first gt_drawn_.size() hold the ground truth's lanes
-  std::vector<bool> gt_drawn_;      ///< per ground-truth lane: 2 vertices or more (else IoU 0)
+  int width_px_ = 1;                       ///< px
+  double reach_ = 0;                       ///< px, no pixel of a drawn segment lies farther from it
+  std::vector<LanePolyline> tusimple_gt_;  ///< the lanes TuSimple scores, when a subset
+  std::vector<TusimpleLane> gt_x_;         ///< px
+  std::vector<double> gt_cos_;             ///< cos(tusimpleLaneAngle()) of each gt_x_ lane
+  std::vector<BitMask> gt_masks_;  ///< the first gt_drawn_.size() hold the ground truth's lanes
+  std::vector<bool> gt_drawn_;     ///< per ground-truth lane: 2 vertices or more (else IoU 0)
   /// This frame's distinct predicted lanes: the rounded vertices and the mask of the first
   /// n_pred_ entries. Buffers are kept for the next frames.
   std::vector<std::vector<cv::Point>> pred_keys_;

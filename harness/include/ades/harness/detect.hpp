@@ -22,7 +22,10 @@ struct DetectOptions {
   unsigned long long seed = 0;  ///< GA seed
   long max_frames = -1;         ///< videos: frames to read at most; -1 all
   double min_iou = 0.5;         ///< evaluation: a detection matches a sign at this IoU or more
-  bool annotate = false;        ///< also write annotated images (or an MP4) into annotated/
+  /// px, evaluation: red-rimmed signs narrower than this in the input image are don't-care
+  /// (neither a miss when missed nor a false positive when found); 0 counts every sign.
+  double min_width_px = 0.0;
+  bool annotate = false;  ///< also write annotated images (or an MP4) into annotated/
   /// Sign classification model (`ades train`) for the detections (GA or peer); empty: none.
   /// With --gt, the German classes that exist in the Turkish catalog are scored.
   std::string model_path;
