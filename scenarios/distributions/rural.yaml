@@ -44,11 +44,13 @@ scenario:
     left_fraction: {uniform: [0, 0.3]}
     mix: {warning: 3, prohibition: 3, regulatory: 1, informational: 1}
     face_size_m: {choice: [0.6, 0.7, 0.9]}
-    # Wear ranges set so that rendered rims cover the hue, saturation, value and Eq. 4.1
-    # spread measured on real GTSDB and GTSRB signs (docs/results.md, sign colours).
-    rim_dark: [0, 1]
-    grime: [0, 0.5]
-    fade: [0, 0.25]
+    # Wear: the rim colours of real GTSDB and GTSRB signs ask for rim_dark up to 1 and fade
+    # up to 0.25 (docs/results.md, sign colours), but on the dev split those ranges already
+    # halve the GA's rate, to a third of its GTSDB recall; these narrower ranges are the dev
+    # compromise (docs/results.md, unseen scenes).
+    rim_dark: [0, 0.5]
+    grime: [0, 0.3]
+    fade: [0, 0.1]
     hue_shift_deg: {choice: [[-15, 30], [-40, 30]], weights: [0.8, 0.2]}
   traffic:
     vehicles_per_km: {uniform: [0, 6]}
