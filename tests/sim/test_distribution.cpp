@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -210,6 +211,35 @@ TEST(Distribution, ADrawTheScenarioRejectsNamesItsSeedAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename().string().find(".out.sampling"), std::string::npos);
+}
+
+// A road netconvert rejects (here a stand-in netconvert that fails, first on the PATH) names
+// the seed and the drawn road, and leaves nothing behind.
+TEST(Distribution, ARoadNetconvertRejectsNamesItsSeedAndRoad) {
+  test::TempDir dir;
+  const fs::path bin = fs::path(dir.path()) / "bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "netconvert")
+      << "#!/bin/sh\necho 'Error: rejected by the stand-in' >&2\nexit 1\n";
+  fs::permissions(bin / "netconvert", fs::perms::owner_all);
+  const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  setenv("PATH", (bin.string() + ":" + old_path).c_str(), 1);
+  const Distribution d =
+      loadDistribution(std::string(ADES_SCENARIO_DIR) + "/distributions/rural.yaml");
+  const std::string out = dir.path() + "/out";
+  try {
+    sampleScenarios(d, {4}, out);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.field(), "road") << what;
+    EXPECT_NE(what.find("sample seed 4: netconvert rejected the generated road ("),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("rejected by the stand-in"), std::string::npos) << what;
+  }
+  setenv("PATH", old_path.c_str(), 1);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(RoadGenerator, AQuarterArcEndsWhereGeometrySays) {
