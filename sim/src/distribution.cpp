@@ -945,6 +945,7 @@ std::vector<SampledScenario> sampleScenarios(const Distribution& d,
   for (std::uint32_t seed : seeds) {
     makeSample(rep, d, seed, nullptr, tmp.path(), opt.build_networks);
     done.push_back({seed, sampleName(d, seed), (out / (sampleName(d, seed) + ".yaml")).string()});
+    if (opt.progress) opt.progress(done.size(), seeds.size());
   }
   // Every seed succeeded: move the files in (a rerun into the same folder replaces them).
   fs::create_directories(out / "networks");

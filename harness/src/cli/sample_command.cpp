@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "../progress.hpp"
 #include "ades/harness/input_error.hpp"
 #include "ades/sim/distribution.hpp"
 #include "commands.hpp"
@@ -57,6 +58,10 @@ int sample(const SampleArgs& a) {
   const std::string out = a.out_dir.empty() ? "out/samples/" + d.name : a.out_dir;
   sim::SampleOptions opt;
   opt.build_networks = !a.no_netconvert;
+  harness::Progress progress(!a.quiet, "ades", "scenarios/s");
+  opt.progress = [&](std::size_t done, std::size_t total) {
+    progress.update(d.name + ": sample", long(done), long(total), done == total);
+  };
   const auto written = sim::sampleScenarios(d, seeds, out, opt);
   for (const auto& s : written) std::cout << s.path << "\n";
   if (!a.quiet) {

@@ -5,6 +5,7 @@
 /// seed writes one concrete scenario file (and its generated network) that loadScenario()
 /// reads. The format is documented in docs/distributions.md.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ struct SampleOptions {
   /// tool rejects fails here, naming its seed, rather than at `ades run`. Off: only the
   /// scenario loader checks the files.
   bool build_networks = true;
+  /// Called after each seed with (seeds done, seeds in all); empty: silent.
+  std::function<void(std::size_t, std::size_t)> progress;
 };
 
 /// Parses and validates a distribution file: every sampler's form and ranges, the road
