@@ -17,6 +17,13 @@
 namespace ades::harness {
 namespace {
 
+// Sampling without netconvert: these tests check the files, `ades run` builds the roads.
+sim::SampleOptions noNetconvert() {
+  sim::SampleOptions o;
+  o.build_networks = false;
+  return o;
+}
+
 using Param = std::tuple<std::string, std::uint32_t>;  // distribution, dev seed
 
 std::vector<Param> params() {
@@ -43,10 +50,10 @@ TEST_P(SampledScenario, BuildsRendersAndScores30Frames) {
   const auto& dev = sim::findSplit(d, "dev").seeds;
   ASSERT_NE(std::find(dev.begin(), dev.end(), seed), dev.end());
   sim::test::TempDir dir;
-  const auto written = sim::sampleScenarios(d, {seed}, dir.path() + "/a", {false});
+  const auto written = sim::sampleScenarios(d, {seed}, dir.path() + "/a", noNetconvert());
   ASSERT_EQ(written.size(), 1u);
   // Same distribution and seed, same file.
-  const auto again = sim::sampleScenarios(d, {seed}, dir.path() + "/b", {false});
+  const auto again = sim::sampleScenarios(d, {seed}, dir.path() + "/b", noNetconvert());
   EXPECT_EQ(slurp(written[0].path), slurp(again[0].path));
 
   const sim::Scenario sc = sim::loadScenario(written[0].path);

@@ -19,6 +19,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Sampling without netconvert: these tests check the files, `ades run` builds the roads.
+SampleOptions noNetconvert() {
+  SampleOptions o;
+  o.build_networks = false;
+  return o;
+}
+
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -50,7 +57,7 @@ std::vector<std::uint32_t> seedRange(std::uint32_t n) {
 std::vector<Scenario> sampleAll(const std::string& dist, std::uint32_t n, const std::string& out) {
   const Distribution d = loadDistribution(dist);
   std::vector<Scenario> out_sc;
-  for (const auto& s : sampleScenarios(d, seedRange(n), out, {false}))
+  for (const auto& s : sampleScenarios(d, seedRange(n), out, noNetconvert()))
     out_sc.push_back(loadScenario(s.path));
   return out_sc;
 }
@@ -141,8 +148,8 @@ TEST(Distribution, SameSeedSameBytesOtherSeedOtherFile) {
   test::TempDir dir;
   const std::string dist = std::string(ADES_SCENARIO_DIR) + "/distributions/rural.yaml";
   const Distribution d = loadDistribution(dist);
-  const auto a = sampleScenarios(d, {3, 4}, dir.path() + "/a", {false});
-  const auto b = sampleScenarios(loadDistribution(dist), {3}, dir.path() + "/b", {false});
+  const auto a = sampleScenarios(d, {3, 4}, dir.path() + "/a", noNetconvert());
+  const auto b = sampleScenarios(loadDistribution(dist), {3}, dir.path() + "/b", noNetconvert());
   EXPECT_EQ(readFile(a[0].path), readFile(b[0].path));
   EXPECT_EQ(readFile(fs::path(dir.path()) / "a/networks/rural_3.edg.xml"),
             readFile(fs::path(dir.path()) / "b/networks/rural_3.edg.xml"));
@@ -201,7 +208,7 @@ TEST(Distribution, ADrawTheScenarioRejectsNamesItsSeedAndWritesNothing) {
       loadDistribution(writeDist(dir, fixedRoad("  camera: {hfov_deg: {normal: [100, 40]}}\n")));
   const std::string out = dir.path() + "/out";
   try {
-    sampleScenarios(d, seedRange(50), out, {false});
+    sampleScenarios(d, seedRange(50), out, noNetconvert());
     FAIL();
   } catch (const ScenarioError& e) {
     EXPECT_EQ(e.line(), 9) << e.what();
