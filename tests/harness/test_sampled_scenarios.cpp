@@ -51,9 +51,9 @@ const std::map<std::string, std::string>& knownTruthDefects() {
       // the ROI truth drops the ego's boundaries as more than half hidden.
       {"urban_0/roi", "lens corners hide the ego's lines"},
       {"urban_9/roi", "lens corners hide the ego's lines"},
-      // A right-then-left bend: the centre line has ROI truth but no full-lane truth in most
-      // frames; cause not found yet.
-      {"rural_2/full", "centre line missing from the full truth on a reverse bend"},
+      // A graded reverse bend: the full truth drops boundaries frame by frame (none at all in
+      // frame 20, where the ROI truth has three); cause not found yet.
+      {"rural_2/full", "boundaries dropped frame by frame on a graded reverse bend"},
   };
   return known;
 }
